@@ -1,0 +1,36 @@
+// `tpps intersect REQUEST.json|-`: where segments enter and leave a solid, as JSON.
+#include <iostream>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "renderer/render_api.h"
+#include "renderer/scene_json.h"
+
+namespace tpps::cli {
+
+void register_intersect(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string request, backend;
+    bool compact = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "intersect",
+      "Intersect segments with a solid on the GPU path (the same GLSL as render) and print JSON.\n"
+      "Request: {\"solid\": SOLID, \"segments\": [[[Px,Py,Pz],[Qx,Qy,Qz]], ...], \"method\": ...}\n"
+      "  tpps intersect examples/paper-example.json");
+  cmd->add_option("request", args->request, "intersect request JSON file, or - for stdin")->required();
+  add_backend_option(*cmd, args->backend);
+  cmd->add_flag("--compact", args->compact, "print the JSON on one line");
+  cmd->callback([args, &exit_code] {
+    exit_code = guarded("intersect", [&] {
+      IntersectRequest request = parse_intersect_request(parse_json_text(read_input(args->request)));
+      RenderDevice device(backend_options(args->backend));
+      nlohmann::json answer = intersect_segments(device, request);
+      std::cout << answer.dump(args->compact ? -1 : 2) << "\n";
+      return kExitOk;
+    });
+  });
+}
+
+}  // namespace tpps::cli

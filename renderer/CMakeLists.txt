@@ -1,0 +1,18 @@
+# tpps_core: the renderer library (no I/O beyond GL and in-memory encoding, no argv, no HTTP).
+file(GLOB TPPS_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/expr/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+add_library(tpps_core STATIC ${TPPS_CORE_SOURCES})
+target_include_directories(tpps_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tpps_core PUBLIC TPPS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(tpps_core
+  PUBLIC nlohmann_json::nlohmann_json glm::glm
+  PRIVATE OpenGL::EGL glslang::glslang glslang::glslang-default-resource-limits
+          OpenImageIO::OpenImageIO Threads::Threads ${CMAKE_DL_LIBS})
+if(OSMESA_FOUND)
+  target_include_directories(tpps_core PRIVATE ${OSMESA_INCLUDE_DIRS})
+  target_compile_definitions(tpps_core PRIVATE TPPS_HAVE_OSMESA_HEADER=1)
+endif()
+file(GLOB TPPS_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
+tpps_embed_files(tpps_core shaders FILES ${TPPS_SHADERS})

@@ -1,0 +1,72 @@
+#pragma once
+// GL *driver*: compiles (and caches) programs, draws a RenderPlan in tiles into float
+// targets and reads them back. Lives on the thread that owns the platform's context.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "renderer/frame.h"
+#include "renderer/gl/gl_api.h"
+#include "renderer/gl/platform.h"
+#include "renderer/render_plan.h"
+
+namespace tpps::gl {
+
+/// Thrown when a draw stops between tiles because it was cancelled or ran past its deadline.
+class DrawCancelled : public std::runtime_error {
+ public:
+  explicit DrawCancelled(bool deadline)
+      : std::runtime_error(deadline ? "render passed its deadline" : "render cancelled"),
+        deadline_(deadline) {}
+  bool deadline() const { return deadline_; }
+
+ private:
+  bool deadline_;
+};
+
+/// Why a draw may stop early: a flag someone else sets, and/or a deadline.
+struct StopToken {
+  const std::atomic<bool>* cancel = nullptr;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+};
+
+class Driver {
+ public:
+  /// Takes ownership of a current context (created on this thread).
+  explicit Driver(std::unique_ptr<Platform> platform);
+  ~Driver();
+  Driver(const Driver&) = delete;
+  Driver& operator=(const Driver&) = delete;
+
+  /// Draws `plan` and reads back the channels it asks for. Throws DrawCancelled,
+  /// tpps::InternalError (GL failures; compile errors quote the generated line).
+  Frame draw(const RenderPlan& plan, const StopToken& stop, DrawStats& stats);
+
+  std::string renderer() const { return renderer_; }
+  std::string version() const { return version_; }
+  const Platform& platform() const { return *platform_; }
+  std::size_t cached_programs() const { return programs_.size(); }
+
+ private:
+  GLuint program_for(const RenderPlan& plan, DrawStats& stats);
+  void ensure_targets(int width, int height);
+  void upload_segments(const RenderPlan& plan);
+  void set_uniforms(GLuint program, const RenderPlan& plan);
+  void check(const char* what);
+
+  std::unique_ptr<Platform> platform_;
+  GlApi gl_;
+  std::string renderer_, version_;
+  std::map<std::uint64_t, GLuint> programs_;
+  GLuint vao_ = 0, fbo_ = 0;
+  GLuint queries_[2] = {};
+  GLuint targets_[5] = {};
+  GLuint segment_textures_[2] = {};
+  int target_w_ = 0, target_h_ = 0;
+};
+
+}  // namespace tpps::gl

@@ -1,0 +1,25 @@
+#include "renderer/presets.h"
+
+namespace tpps {
+
+const std::vector<Preset>& presets() {
+  static const std::vector<Preset> table = {
+      {"tetrahedron", {"A", "B", "C", "D"},
+       {"u*v*(1-w)", "(1-v)*(1-w)", "(1-u)*v*(1-w)", "w"}, "A, B, C, D"},
+      {"prism", {"A", "B", "C", "D"}, {"u*v-w", "1-v", "(1-u)*v", "w"},
+       "A, B, C, D, B+D-A, C+D-A"},
+      {"pyramid", {"A", "B", "C", "D"}, {"(1-u-v)*(1-w)", "u*(1-w)", "v*(1-w)", "w"},
+       "A, B, B+C-A, C (base), D (apex)"},
+      {"parallelepiped", {"A", "B", "C", "D"}, {"1-u-v-w", "u", "v", "w"},
+       "A + edges AB, AC, AD"},
+  };
+  return table;
+}
+
+const Preset* find_preset(std::string_view name) {
+  for (const Preset& p : presets())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+}  // namespace tpps

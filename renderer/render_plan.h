@@ -1,0 +1,54 @@
+#pragma once
+// RenderPlan: everything derived once per request on the CPU — program source (the cache
+// key), uniform values, target size, and (intersect mode) the segments to trace.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "renderer/camera.h"
+#include "renderer/scene.h"
+
+namespace tpps {
+
+/// A uniform by name: `count` elements of `components` floats (or ints) each.
+struct UniformValue {
+  std::string name;
+  bool is_int = false;
+  int components = 1;  // 1..4
+  std::vector<float> floats;
+  std::vector<int> ints;
+};
+
+/// Which read-back channels a caller needs (the program always writes all of them).
+enum OutputMask : unsigned {
+  kOutColor = 1u << 0,   // R G B A
+  kOutDepth = 1u << 1,   // Z, t_in, t_out, solid
+  kOutNormal = 1u << 2,  // N.xyz, iterations
+  kOutEntry = 1u << 3,   // uvw at entry, entry face
+  kOutExit = 1u << 4,    // uvw at exit, exit face
+  kOutAll = 31u,
+};
+
+/// A draw, ready for a backend.
+struct RenderPlan {
+  std::string fragment_source;
+  std::string vertex_source;
+  std::uint64_t program_key = 0;  // source hash: equal sources share a compiled program
+  int width = 0, height = 0;
+  std::vector<UniformValue> uniforms;
+  /// Intersect mode: segment P and Q per texel, RGBA float rows from the bottom (GL order).
+  std::vector<float> segment_p, segment_q;
+  bool flip_rows = true;  // images: row 0 at the top; intersect mode keeps GL order
+  unsigned outputs = kOutAll;
+  int tile_size = 256;  // the render may stop between tiles
+  Method method = Method::NewtonFd;
+};
+
+/// Plan for an image of `scene`; `outputs` selects the channels to read back.
+RenderPlan plan_render(const Scene& scene, unsigned outputs);
+
+/// Plan that traces each segment of `request` in its own fragment (the same program as a
+/// render of that solid, in segment mode). Segment i sits at texel (i % width, i / width).
+RenderPlan plan_intersect(const IntersectRequest& request);
+
+}  // namespace tpps

@@ -1,0 +1,32 @@
+#pragma once
+// The request schema (api.md): JSON -> validated Scene / IntersectRequest.
+// Every rejection is a tpps::UserError naming the JSON path.
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/scene.h"
+
+namespace tpps {
+
+/// Limits from the schema; requests beyond them are refused before any GL work.
+inline constexpr int kMaxSolids = 64;
+inline constexpr int kMaxPointsPerSolid = 32;
+inline constexpr int kMaxImageSide = 8192;
+inline constexpr long long kMaxPixels = 1LL << 24;
+inline constexpr int kMaxIterations = 10000;
+inline constexpr std::size_t kMaxSegments = 1u << 20;
+
+/// Parses JSON text (syntax errors name the byte offset) into a value.
+nlohmann::json parse_json_text(std::string_view text);
+
+/// A render request.
+Scene parse_scene(const nlohmann::json& request);
+/// An intersect request {"solid", "segments", "method", "method_options"}.
+IntersectRequest parse_intersect_request(const nlohmann::json& request);
+/// One SOLID at `path` (index picks the default colour).
+Solid parse_solid(const nlohmann::json& value, const std::string& path, std::size_t index);
+/// "newton-fd" -> Method; error lists the known methods.
+Method parse_method(const nlohmann::json& value, const std::string& path);
+
+}  // namespace tpps

@@ -1,0 +1,27 @@
+#pragma once
+// Geometric sanity checks of a parsed solid, and its sampled bounds.
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include "renderer/scene.h"
+
+namespace tpps {
+
+/// Weights must sum to 1: checked on a grid of parameter points; the error names the
+/// point and the sum. Throws UserError at `path` + ".weights".
+void check_weights_sum_to_one(const Solid& solid, const std::string& path);
+
+/// The control points must span 3D (not all on one plane). Throws at `path` + ".points".
+void check_points_span_3d(const Solid& solid, const std::string& path);
+
+/// Axis-aligned box of M(u,v,w) sampled on a grid, grown by a small margin.
+struct Bounds {
+  glm::dvec3 lo{0.0}, hi{0.0};
+};
+Bounds sampled_bounds(const Solid& solid);
+
+/// M(u,v,w) in double precision (CPU): Σ points[i]·weights[i](u,v,w).
+glm::dvec3 evaluate_point(const Solid& solid, double u, double v, double w);
+
+}  // namespace tpps
