@@ -8,7 +8,7 @@
 
 namespace tpps::cli {
 
-void register_presets(CLI::App& app, int& exit_code) {
+static void register_presets(CLI::App& app, int& exit_code) {
   auto json = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("presets", "List the preset solids and their weight formulas.");
   cmd->add_flag("--json", *json, "print as JSON");
@@ -30,7 +30,7 @@ void register_presets(CLI::App& app, int& exit_code) {
   });
 }
 
-void register_info(CLI::App& app, int& exit_code) {
+static void register_info(CLI::App& app, int& exit_code) {
   auto backend = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("info", "Show the GL backend tpps picks, the renderer and versions.");
   add_backend_option(*cmd, *backend);
@@ -49,5 +49,8 @@ void register_info(CLI::App& app, int& exit_code) {
     });
   });
 }
+
+TPPS_REGISTER_COMMAND(90, register_presets);
+TPPS_REGISTER_COMMAND(91, register_info);
 
 }  // namespace tpps::cli

@@ -8,7 +8,7 @@
 
 namespace tpps::cli {
 
-void register_intersect(CLI::App& app, int& exit_code) {
+static void register_intersect(CLI::App& app, int& exit_code) {
   struct Args {
     std::string request, backend;
     bool compact = false;
@@ -32,5 +32,7 @@ void register_intersect(CLI::App& app, int& exit_code) {
     });
   });
 }
+
+TPPS_REGISTER_COMMAND(20, register_intersect);
 
 }  // namespace tpps::cli

@@ -48,7 +48,7 @@ int run_render(const RenderArgs& a) {
 }
 }  // namespace
 
-void register_render(CLI::App& app, int& exit_code) {
+static void register_render(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a scene (JSON, see api.md) to a PNG or EXR file.\n"
@@ -63,5 +63,7 @@ void register_render(CLI::App& app, int& exit_code) {
   cmd->add_flag("--stats", args->stats, "print timings as one JSON object on stderr");
   cmd->callback([args, &exit_code] { exit_code = guarded("render", [&] { return run_render(*args); }); });
 }
+
+TPPS_REGISTER_COMMAND(10, register_render);
 
 }  // namespace tpps::cli

@@ -17,10 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("tpps ") + TPPS_VERSION);
   app.require_subcommand(1);
   int exit_code = 0;
-  tpps::cli::register_render(app, exit_code);
-  tpps::cli::register_intersect(app, exit_code);
-  tpps::cli::register_presets(app, exit_code);
-  tpps::cli::register_info(app, exit_code);
+  for (const auto& registrar : tpps::cli::registered_commands()) registrar(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "renderer/cpu_methods.h"
 #include "renderer/image_encode.h"
 #include "renderer/render_plan.h"
 
@@ -23,56 +24,75 @@ RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::St
   const auto start = Clock::now();
   RenderOutput out;
   const unsigned outputs = scene.image.format == ImageFormat::Png ? unsigned(kOutColor) : unsigned(kOutAll);
-  RenderPlan plan = plan_render(scene, outputs);
-  out.plan_ms = ms_since(start);
-  DrawResult drawn = device.draw(std::move(plan), stop);
-  out.stats = drawn.stats;
+  const Method method = resolve_method(scene.method, scene.solids);
+  Frame frame;
+  if (method_info(method).shader_file.empty()) {  // a CPU method
+    const auto cpu_start = Clock::now();
+    frame = exact_render(scene, outputs, stop);
+    out.stats.render_ms = ms_since(cpu_start);
+    out.stats.renderer = "cpu";
+    out.stats.backend = "cpu";
+  } else {
+    RenderPlan plan = plan_render(scene, outputs);
+    out.plan_ms = ms_since(start);
+    DrawResult drawn = device.draw(std::move(plan), stop);
+    out.stats = drawn.stats;
+    frame = std::move(drawn.frame);
+  }
+  out.method = method;
   const auto encode_start = Clock::now();
-  ImageMetadata meta{{"renderer", drawn.stats.renderer},
-                     {"backend", drawn.stats.backend},
-                     {"method", to_string(scene.method)}};
-  out.bytes = encode_image(drawn.frame, scene.image.format, meta);
+  ImageMetadata meta{{"renderer", out.stats.renderer}, {"backend", out.stats.backend}, {"method", to_string(method)}};
+  out.bytes = encode_image(frame, scene.image.format, meta);
   out.content_type = scene.image.format == ImageFormat::Png ? "image/png" : "image/x-exr";
   out.encode_ms = ms_since(encode_start);
   out.total_ms = ms_since(start);
   return out;
 }
 
+std::vector<SegmentHit> intersect_hits(RenderDevice& device, const IntersectRequest& request,
+                                       const gl::StopToken& stop, std::string* renderer) {
+  const Method method = resolve_method(request.method, {request.solid});
+  if (method_info(method).shader_file.empty()) {
+    if (renderer) *renderer = "cpu";
+    return exact_intersect(request.solid, request.segments);
+  }
+  DrawResult drawn = device.draw(plan_intersect(request), stop);
+  if (renderer) *renderer = drawn.stats.renderer;
+  std::vector<SegmentHit> hits;
+  hits.reserve(request.segments.size());
+  for (std::size_t i = 0; i < request.segments.size(); ++i) hits.push_back(hit_from_frame(drawn.frame, i));
+  return hits;
+}
+
+nlohmann::json hit_json(const SegmentHit& h) {
+  nlohmann::json r;
+  r["hit"] = h.hit;
+  nlohmann::json intervals = nlohmann::json::array();
+  for (const auto& [a, b] : h.intervals) intervals.push_back({a, b});
+  if (h.hit) {
+    r["t_in"] = h.t_in;
+    r["t_out"] = h.t_out;
+    r["entry"] = {{"face", face_name(h.face_in)}, {"uvw", {h.uvw_in.x, h.uvw_in.y, h.uvw_in.z}}};
+    r["exit"] = {{"face", face_name(h.face_out)}, {"uvw", {h.uvw_out.x, h.uvw_out.y, h.uvw_out.z}}};
+  }
+  r["intervals"] = std::move(intervals);
+  r["iterations"] = h.iterations;
+  return r;
+}
+
 nlohmann::json intersect_segments(RenderDevice& device, const IntersectRequest& request,
                                   const gl::StopToken& stop) {
-  DrawResult drawn = device.draw(plan_intersect(request), stop);
-  const Frame& f = drawn.frame;
+  std::string renderer;
+  std::vector<SegmentHit> hits = intersect_hits(device, request, stop, &renderer);
   nlohmann::json results = nlohmann::json::array();
-  for (std::size_t i = 0; i < request.segments.size(); ++i) {
-    const float* depth = &f.depth[4 * i];
-    const float* entry = &f.entry[4 * i];
-    const float* exit = &f.exit[4 * i];
-    nlohmann::json r;
-    const int face_in = static_cast<int>(entry[3]);
-    r["hit"] = face_in >= 0;
-    if (face_in >= 0) {
-      const double t_in = depth[1], t_out = depth[2];
-      r["t_in"] = t_in;
-      r["t_out"] = t_out;
-      r["intervals"] = nlohmann::json::array({nlohmann::json::array({t_in, t_out})});
-      r["entry"] = {{"face", face_name(face_in)},
-                    {"uvw", {double(entry[0]), double(entry[1]), double(entry[2])}}};
-      r["exit"] = {{"face", face_name(static_cast<int>(exit[3]))},
-                   {"uvw", {double(exit[0]), double(exit[1]), double(exit[2])}}};
-    } else {
-      r["intervals"] = nlohmann::json::array();
-    }
-    r["iterations"] = static_cast<int>(f.normal[4 * i + 3]);
-    results.push_back(std::move(r));
-  }
-  return {{"method", to_string(request.method)},
-          {"renderer", drawn.stats.renderer},
-          {"backend", drawn.stats.backend},
+  for (const SegmentHit& h : hits) results.push_back(hit_json(h));
+  return {{"method", to_string(resolve_method(request.method, {request.solid}))},
+          {"renderer", renderer},
           {"results", std::move(results)}};
 }
 
 nlohmann::json stats_json(const RenderOutput& o) {
-  return {{"compile_ms", o.stats.compile_ms}, {"render_ms", o.stats.render_ms},
+  return {{"method", to_string(o.method)},     {"compile_ms", o.stats.compile_ms}, {"render_ms", o.stats.render_ms},
           {"gpu_ms", o.stats.gpu_ms},         {"readback_ms", o.stats.readback_ms},
           {"encode_ms", o.encode_ms},         {"plan_ms", o.plan_ms},
           {"total_ms", o.total_ms},           {"cache_hit", o.stats.cache_hit},

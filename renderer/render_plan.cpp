@@ -62,7 +62,7 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
 
 RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   RenderPlan plan;
-  set_program(plan, scene.solids, scene.method);
+  set_program(plan, scene.solids, resolve_method(scene.method, scene.solids));
   plan.width = scene.image.width;
   plan.height = scene.image.height;
   plan.outputs = outputs;
@@ -93,7 +93,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
 RenderPlan plan_intersect(const IntersectRequest& request) {
   RenderPlan plan;
   const std::vector<Solid> solids{request.solid};
-  set_program(plan, solids, request.method);
+  set_program(plan, solids, resolve_method(request.method, solids));
   const int n = static_cast<int>(request.segments.size());
   plan.width = std::min(n, 1024);
   plan.height = (n + plan.width - 1) / plan.width;

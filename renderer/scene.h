@@ -9,6 +9,7 @@
 #include <glm/vec4.hpp>
 
 #include "renderer/expr/expr.h"
+#include "renderer/methods.h"
 
 namespace tpps {
 
@@ -47,9 +48,6 @@ struct ImageOptions {
   glm::dvec4 background{0.0, 0.0, 0.0, 0.0};
 };
 
-/// Ray/solid intersection methods; each is one GLSL file in shaders/.
-enum class Method { NewtonFd };
-
 /// Numeric knobs of the methods (the paper's constants as defaults).
 struct MethodOptions {
   double delta = 1e-3;
@@ -65,7 +63,7 @@ struct Scene {
   std::vector<Solid> solids;
   CameraRequest camera;
   ImageOptions image;
-  Method method = Method::NewtonFd;
+  Method method = Method::Auto;
   MethodOptions method_options;
   Light light;
 };
@@ -79,12 +77,11 @@ struct Segment {
 struct IntersectRequest {
   Solid solid;
   std::vector<Segment> segments;
-  Method method = Method::NewtonFd;
+  Method method = Method::Auto;
   MethodOptions method_options;
 };
 
-/// Stable names used in JSON ("newton-fd", ...).
-std::string to_string(Method method);
+/// Stable names used in JSON.
 std::string to_string(ImageFormat format);
 
 }  // namespace tpps

@@ -13,13 +13,6 @@ namespace tpps {
 using nlohmann::json;
 using namespace json_fields;
 
-std::string to_string(Method method) {
-  switch (method) {
-    case Method::NewtonFd: return "newton-fd";
-  }
-  return "?";
-}
-
 std::string to_string(ImageFormat format) { return format == ImageFormat::Png ? "png" : "exr"; }
 
 json parse_json_text(std::string_view text) {
@@ -33,11 +26,17 @@ json parse_json_text(std::string_view text) {
 
 Method parse_method(const json& value, const std::string& path) {
   std::string name = string(value, path);
-  if (name == "newton-fd") return Method::NewtonFd;
-  std::string hint = nearest(name, {"newton-fd"});
+  for (const MethodInfo& m : methods()) {
+    if (m.name != name) continue;
+    if (!m.available)
+      throw UserError(path, "method '" + name + "' is not available in this build (available: " +
+                                available_method_names() + ")", "not_renderable");
+    return m.method;
+  }
+  std::string hint = nearest(name, {"auto", "newton-fd", "newton", "planes", "march", "exact"});
   throw UserError(path, "unknown method '" + name + "'" +
                             (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                            " (available: newton-fd)");
+                            " (available: " + available_method_names() + ")");
 }
 
 namespace {

@@ -13,10 +13,9 @@ std::string shader_file(std::string_view name) {
 }
 
 std::string method_file(Method method) {
-  switch (method) {
-    case Method::NewtonFd: return "method_newton_fd.glsl";
-  }
-  throw InternalError("no shader for method " + to_string(method));
+  const MethodInfo& info = method_info(method);
+  if (info.shader_file.empty()) throw InternalError("method " + info.name + " has no shader");
+  return info.shader_file;
 }
 }  // namespace
 

@@ -6,3 +6,10 @@ target_link_libraries(tpps_unit_tests PRIVATE tpps_core GTest::gtest GTest::gtes
 target_compile_definitions(tpps_unit_tests PRIVATE
   TPPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TPPS_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(tpps_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Areas with their own test binaries and end-to-end tests (each has a CMakeLists.txt).
+foreach(area oracle server batch e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

@@ -82,7 +82,12 @@ class Emitter {
 
   std::string emit_integer_pow(const Node& base, double n) {
     if (n == 0) return "1.0";
-    const std::string b = emit(base);
+    // Emit the base once (emitting it twice per level would be exponential for nested
+    // powers); only binary operations differ between the bare and the wrapped form.
+    const std::string arg = emit(base, true);
+    const bool binary_op = base.op == Op::Add || base.op == Op::Sub || base.op == Op::Mul ||
+                           base.op == Op::Div;
+    const std::string b = binary_op ? "(" + arg + ")" : arg;
     const double magnitude = std::fabs(n);
     if (magnitude <= kMaxProductExponent && b.size() <= kMaxRepeatedBaseBytes) {
       if (magnitude == 1) return n > 0 ? b : "(1.0/" + b + ")";
@@ -91,7 +96,6 @@ class Emitter {
       return n > 0 ? "(" + product + ")" : "(1.0/(" + product + "))";
     }
     // pow(x, y) is undefined for x < 0 in GLSL, so raise |b| and restore the sign for odd n.
-    const std::string arg = emit(base, true);  // inside abs( ) and sign( ) no wrapping
     const std::string power = "pow(abs(" + arg + "), " + glsl_float(n) + ")";
     const bool odd = std::fmod(magnitude, 2.0) == 1.0;
     return odd ? "(sign(" + arg + ")*" + power + ")" : power;

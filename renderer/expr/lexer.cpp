@@ -52,8 +52,11 @@ bool underflows(std::string_view lexeme) {
 
 std::string quote(std::string_view text) {
   constexpr std::size_t kShown = 32;
-  if (text.size() <= kShown) return "'" + std::string(text) + "'";
-  return "'" + std::string(text.substr(0, kShown)) + "...'";
+  std::string out = "'";
+  out.append(text.substr(0, kShown));
+  if (text.size() > kShown) out += "...";
+  out += '\'';
+  return out;
 }
 
 }  // namespace

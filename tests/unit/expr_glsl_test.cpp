@@ -65,9 +65,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(GlslCase{"1", "1.0"}, GlslCase{"0", "0.0"}, GlslCase{"2.5", "2.5"},
                       GlslCase{"25000", "25000.0"}, GlslCase{"1e-3", "0.00100000005"},
                       GlslCase{"0.1", "0.100000001"}, GlslCase{"1e10", "1e+10"},
-                      GlslCase{"123456789", "123456792.0"}, GlslCase{"3.4e38", "3.40000001e+38"},
+                      GlslCase{"123456789", "123456792.0"}, GlslCase{"3.4e38", "3.39999995e+38"},
                       GlslCase{"pi", "3.14159274"}, GlslCase{"1e-50", "0.0"},
-                      GlslCase{"1.5e-7", "1.49999996e-07"}));
+                      GlslCase{"1.5e-7", "1.50000005e-07"}));
 
 TEST(ExprGlslLiteralTest, NegativeBuilderNumbersAreParenthesised) {
   EXPECT_EQ(to_glsl(*number(-2), kNames), "(-2.0)");

@@ -1,0 +1,44 @@
+#include "renderer/methods.h"
+
+#include "renderer/error.h"
+#include "renderer/scene.h"
+
+namespace tpps {
+
+const std::vector<MethodInfo>& methods() {
+  static const std::vector<MethodInfo> table = {
+      {Method::Auto, "auto", "", true, "picks the best available method for the scene"},
+      {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", true,
+       "the paper's method: six face systems, Newton with a finite-difference Jacobian"},
+      {Method::Newton, "newton", "method_newton.glsl", false,
+       "Newton with the analytic Jacobian and watertight face borders"},
+      {Method::Planes, "planes", "method_planes.glsl", false,
+       "closed-form clipping against face planes (convex faceted solids)"},
+      {Method::March, "march", "method_march.glsl", false,
+       "robust marching with bisection (curvilinear, non-convex; all intervals)"},
+      {Method::Exact, "exact", "", false, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)"},
+  };
+  return table;
+}
+
+const MethodInfo& method_info(Method method) {
+  for (const MethodInfo& m : methods())
+    if (m.method == method) return m;
+  throw InternalError("unknown method enum");
+}
+
+std::string to_string(Method method) { return method_info(method).name; }
+
+std::string available_method_names() {
+  std::string out;
+  for (const MethodInfo& m : methods())
+    if (m.available) out += (out.empty() ? "" : ", ") + m.name;
+  return out;
+}
+
+Method resolve_method(Method requested, const std::vector<Solid>& solids) {
+  if (requested != Method::Auto) return requested;
+  return Method::NewtonFd;
+}
+
+}  // namespace tpps

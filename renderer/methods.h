@@ -1,0 +1,32 @@
+#pragma once
+// The intersection methods: names, where each runs (one GLSL file, or the CPU oracle) and
+// whether it is available in this build. The single table every parser and doc reads.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tpps {
+
+enum class Method { Auto, NewtonFd, Newton, Planes, March, Exact };
+
+struct MethodInfo {
+  Method method;
+  std::string name;         // as in JSON: "newton-fd"
+  std::string shader_file;  // shaders/<file> for GPU methods; empty for CPU methods
+  bool available;           // false: named in the schema, not built yet
+  std::string summary;      // one line for --help and errors
+};
+
+/// Every method, in documentation order.
+const std::vector<MethodInfo>& methods();
+const MethodInfo& method_info(Method method);
+std::string to_string(Method method);
+
+/// The method that runs for `requested` on these solids (auto picks; others are themselves).
+struct Solid;
+Method resolve_method(Method requested, const std::vector<Solid>& solids);
+
+/// "newton-fd, exact, ..." — the available names, for messages.
+std::string available_method_names();
+
+}  // namespace tpps
