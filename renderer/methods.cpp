@@ -1,6 +1,7 @@
 #include "renderer/methods.h"
 
 #include "renderer/error.h"
+#include "renderer/face_planes.h"
 #include "renderer/scene.h"
 
 namespace tpps {
@@ -10,13 +11,13 @@ const std::vector<MethodInfo>& methods() {
       {Method::Auto, "auto", "", true, "picks the best available method for the scene"},
       {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", true,
        "the paper's method: six face systems, Newton with a finite-difference Jacobian"},
-      {Method::Newton, "newton", "method_newton.glsl", false,
+      {Method::Newton, "newton", "method_newton.glsl", true,
        "Newton with the analytic Jacobian and watertight face borders"},
-      {Method::Planes, "planes", "method_planes.glsl", false,
+      {Method::Planes, "planes", "method_planes.glsl", true,
        "closed-form clipping against face planes (convex faceted solids)"},
       {Method::March, "march", "method_march.glsl", false,
        "robust marching with bisection (curvilinear, non-convex; all intervals)"},
-      {Method::Exact, "exact", "", false, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)"},
+      {Method::Exact, "exact", "", true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)"},
   };
   return table;
 }
@@ -38,7 +39,9 @@ std::string available_method_names() {
 
 Method resolve_method(Method requested, const std::vector<Solid>& solids) {
   if (requested != Method::Auto) return requested;
-  return Method::NewtonFd;
+  for (const Solid& s : solids)
+    if (!analyze_faces(s).convex_faceted) return Method::Newton;
+  return Method::Planes;
 }
 
 }  // namespace tpps

@@ -5,7 +5,10 @@
 
 #include <glm/geometric.hpp>
 
+#include "renderer/error.h"
+#include "renderer/face_planes.h"
 #include "renderer/shader_codegen.h"
+#include "renderer/solid_checks.h"
 
 namespace tpps {
 
@@ -32,18 +35,75 @@ std::vector<float> vec3f(const glm::dvec3& v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
 }
 
-void add_solid_uniforms(const std::vector<Solid>& solids, std::vector<UniformValue>& out) {
-  std::vector<float> points, colors;
+void append(std::vector<float>& out, const glm::dvec3& v) {
+  out.push_back(static_cast<float>(v.x));
+  out.push_back(static_cast<float>(v.y));
+  out.push_back(static_cast<float>(v.z));
+}
+
+// What the program of `method` needs, and the uniforms that go with it. Coordinates are
+// shifted by `origin` (in double, before rounding to float) so float32 keeps its digits for
+// scenes far from (0,0,0); newton-fd keeps the world origin, as in the paper.
+struct Program {
+  ShaderFeatures features;
+  glm::dvec3 origin{0.0};
+  std::vector<UniformValue> uniforms;
+};
+
+Program build_program(const std::vector<Solid>& solids, Method method, const std::string& solids_path,
+                      bool single) {
+  Program prog;
+  ShaderFeatures& f = prog.features;
+  const bool fd = method == Method::NewtonFd;
+  f.derivatives = !fd;
+  f.bounds = !fd;
+  std::vector<Bounds> bounds;
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const Solid& s : solids) {
-    for (const glm::dvec3& p : s.points) {
-      auto f = vec3f(p);
-      points.insert(points.end(), f.begin(), f.end());
-    }
-    auto c = vec3f(s.color);
-    colors.insert(colors.end(), c.begin(), c.end());
+    bounds.push_back(sampled_bounds(s));
+    lo = glm::min(lo, bounds.back().lo);
+    hi = glm::max(hi, bounds.back().hi);
   }
-  out.push_back(floats("u_points", 3, std::move(points)));
-  out.push_back(floats("u_colors", 3, std::move(colors)));
+  if (!fd) prog.origin = 0.5 * (lo + hi);
+  std::vector<FaceAnalysis> faces;
+  if (method == Method::Planes || method == Method::Newton)
+    for (const Solid& s : solids) faces.push_back(analyze_faces(s));
+  if (method == Method::Newton) {
+    f.curved_flags = true;
+    for (const FaceAnalysis& a : faces) f.curved.push_back(!a.convex_faceted);
+  }
+  std::vector<float> planes;
+  std::vector<int> plane_faces;
+  if (method == Method::Planes) {
+    f.planes = true;
+    for (std::size_t i = 0; i < solids.size(); ++i) {
+      if (!faces[i].convex_faceted)
+        throw UserError(single ? solids_path : solids_path + "[" + std::to_string(i) + "]",
+                        "planes needs a convex faceted solid: " + faces[i].reason, "not_renderable");
+      f.plane_counts.push_back(faces[i].planes.size());
+      for (const FacePlane& p : faces[i].planes) {
+        append(planes, p.normal);
+        planes.push_back(static_cast<float>(p.offset - glm::dot(p.normal, prog.origin)));
+        plane_faces.push_back(p.face);
+      }
+    }
+    prog.uniforms.push_back(floats("u_planes", 4, std::move(planes)));
+    prog.uniforms.push_back(ints("u_plane_face", 1, std::move(plane_faces)));
+  }
+  std::vector<float> points, colors, blo, bhi;
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    for (const glm::dvec3& p : solids[i].points) append(points, p - prog.origin);
+    append(colors, solids[i].color);
+    append(blo, bounds[i].lo - prog.origin);
+    append(bhi, bounds[i].hi - prog.origin);
+  }
+  prog.uniforms.push_back(floats("u_points", 3, std::move(points)));
+  prog.uniforms.push_back(floats("u_colors", 3, std::move(colors)));
+  if (f.bounds) {
+    prog.uniforms.push_back(floats("u_bounds_lo", 3, std::move(blo)));
+    prog.uniforms.push_back(floats("u_bounds_hi", 3, std::move(bhi)));
+  }
+  return prog;
 }
 
 void add_method_uniforms(const MethodOptions& o, std::vector<UniformValue>& out) {
@@ -51,18 +111,26 @@ void add_method_uniforms(const MethodOptions& o, std::vector<UniformValue>& out)
   out.push_back(ints("u_max_iterations", 1, {o.max_iterations}));
 }
 
-void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method) {
+void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog) {
   plan.method = method;
-  plan.fragment_source = assemble_fragment_program(solids, method);
+  plan.fragment_source = assemble_fragment_program(solids, method, prog.features);
+  constexpr std::size_t kMaxProgramBytes = 1u << 20;  // derivatives of huge products explode
+  if (plan.fragment_source.size() > kMaxProgramBytes)
+    throw UserError("solids", "the weight expressions generate " + std::to_string(plan.fragment_source.size() >> 10) +
+                                  " KiB of GLSL (limit " + std::to_string(kMaxProgramBytes >> 10) +
+                                  " KiB); simplify them", "not_renderable");
   plan.vertex_source = vertex_program();
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
+  plan.uniforms.insert(plan.uniforms.end(), prog.uniforms.begin(), prog.uniforms.end());
 }
 
 }  // namespace
 
 RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   RenderPlan plan;
-  set_program(plan, scene.solids, resolve_method(scene.method, scene.solids));
+  const Method method = resolve_method(scene.method, scene.solids);
+  Program prog = build_program(scene.solids, method, "solids", false);
+  set_program(plan, scene.solids, method, prog);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
   plan.outputs = outputs;
@@ -71,7 +139,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   auto& u = plan.uniforms;
   u.push_back(ints("u_mode", 1, {0}));
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
-  u.push_back(floats("u_eye", 3, vec3f(cam.eye)));
+  u.push_back(floats("u_eye", 3, vec3f(cam.eye - prog.origin)));
   u.push_back(floats("u_forward", 3, vec3f(cam.forward)));
   u.push_back(floats("u_right", 3, vec3f(cam.right)));
   u.push_back(floats("u_up", 3, vec3f(cam.up)));
@@ -79,6 +147,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   u.push_back(floats("u_far", 1, {static_cast<float>(cam.far)}));
   u.push_back(ints("u_orthographic", 1, {cam.projection == Projection::Orthographic ? 1 : 0}));
   u.push_back(ints("u_want_normal", 1, {1}));
+  u.push_back(ints("u_samples", 1, {scene.image.samples}));
   const glm::dvec4& bg = scene.image.background;
   u.push_back(floats("u_background", 4, {float(bg.r), float(bg.g), float(bg.b), float(bg.a)}));
   // Default light: from the upper left, behind the eye.
@@ -86,14 +155,15 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
       scene.light.direction.value_or(cam.forward + 0.45 * cam.right - 0.6 * cam.up));
   u.push_back(floats("u_light_dir", 3, vec3f(light)));
   add_method_uniforms(scene.method_options, u);
-  add_solid_uniforms(scene.solids, u);
   return plan;
 }
 
 RenderPlan plan_intersect(const IntersectRequest& request) {
   RenderPlan plan;
   const std::vector<Solid> solids{request.solid};
-  set_program(plan, solids, resolve_method(request.method, solids));
+  const Method method = resolve_method(request.method, solids);
+  Program prog = build_program(solids, method, "solid", true);
+  set_program(plan, solids, method, prog);
   const int n = static_cast<int>(request.segments.size());
   plan.width = std::min(n, 1024);
   plan.height = (n + plan.width - 1) / plan.width;
@@ -102,7 +172,7 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
   plan.segment_p.assign(static_cast<std::size_t>(plan.width) * plan.height * 4, 0.0f);
   plan.segment_q = plan.segment_p;
   for (int i = 0; i < n; ++i) {
-    auto p = vec3f(request.segments[i].p), q = vec3f(request.segments[i].q);
+    auto p = vec3f(request.segments[i].p - prog.origin), q = vec3f(request.segments[i].q - prog.origin);
     std::copy(p.begin(), p.end(), plan.segment_p.begin() + 4 * i);
     std::copy(q.begin(), q.end(), plan.segment_q.begin() + 4 * i);
   }
@@ -110,13 +180,13 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
   u.push_back(ints("u_mode", 1, {1}));
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
   u.push_back(ints("u_want_normal", 1, {0}));
+  u.push_back(ints("u_samples", 1, {1}));
   u.push_back(floats("u_background", 4, {0, 0, 0, 0}));
   u.push_back(floats("u_forward", 3, {0, 0, -1}));
   u.push_back(floats("u_right", 3, {1, 0, 0}));
   u.push_back(floats("u_up", 3, {0, 1, 0}));
   u.push_back(floats("u_light_dir", 3, {0, 0, -1}));
   add_method_uniforms(request.method_options, u);
-  add_solid_uniforms(solids, u);
   return plan;
 }
 

@@ -46,6 +46,7 @@ struct ImageOptions {
   int height = 480;
   ImageFormat format = ImageFormat::Png;
   glm::dvec4 background{0.0, 0.0, 0.0, 0.0};
+  int samples = 1;  // rays per pixel: 1, 4, 9, 16 (stratified n x n); alpha = coverage
 };
 
 /// Numeric knobs of the methods (the paper's constants as defaults).

@@ -198,7 +198,7 @@ CameraRequest parse_camera(const json& value, const std::string& path) {
 }
 
 ImageOptions parse_image(const json& value, const std::string& path) {
-  require_object(value, path, {"width", "height", "format", "background"});
+  require_object(value, path, {"width", "height", "format", "background", "samples"});
   ImageOptions im;
   if (value.contains("width")) im.width = static_cast<int>(integer(value["width"], join(path, "width"), 1, kMaxImageSide));
   if (value.contains("height")) im.height = static_cast<int>(integer(value["height"], join(path, "height"), 1, kMaxImageSide));
@@ -210,6 +210,11 @@ ImageOptions parse_image(const json& value, const std::string& path) {
     if (f == "png") im.format = ImageFormat::Png;
     else if (f == "exr") im.format = ImageFormat::Exr;
     else throw UserError(join(path, "format"), "expected \"png\" or \"exr\", got \"" + f + "\"");
+  }
+  if (value.contains("samples")) {
+    im.samples = static_cast<int>(integer(value["samples"], join(path, "samples"), 1, 16));
+    if (im.samples != 1 && im.samples != 4 && im.samples != 9 && im.samples != 16)
+      throw UserError(join(path, "samples"), "expected 1, 4, 9 or 16 (an n x n grid), got " + std::to_string(im.samples));
   }
   if (value.contains("background")) im.background = vec4(value["background"], join(path, "background"), 0.0, 1.0);
   return im;

@@ -17,47 +17,104 @@ std::string method_file(Method method) {
   if (info.shader_file.empty()) throw InternalError("method " + info.name + " has no shader");
   return info.shader_file;
 }
+
+const std::string kVars[3] = {"p.x", "p.y", "p.z"};
+
+// Σ u_points[offset+k] · f_k, one term per line.
+std::string weighted_sum(const Solid& s, std::size_t offset, const std::vector<expr::NodePtr>& f,
+                         const std::string& indent) {
+  std::string out;
+  bool first = true;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (expr::is_constant(*f[k]) && expr::eval(*f[k], 0, 0, 0) == 0.0) continue;  // drops 0 terms
+    out += first ? "" : "\n" + indent + "+ ";
+    out += "u_points[" + std::to_string(offset + k) + "] * " + expr::to_glsl(*f[k], kVars) + "  /* " +
+           s.point_names[k] + " */";
+    first = false;
+  }
+  return first ? "vec3(0.0)" : out;
+}
+
+std::string dispatch(const std::string& signature, const std::string& call_prefix, const std::string& args,
+                     std::size_t count, const std::string& fallback) {
+  std::string out = signature + " {\n";
+  if (count == 1) return out + "  return " + call_prefix + "0(" + args + ");\n}\n\n";
+  out += "  switch (s) {\n";
+  for (std::size_t i = 0; i < count; ++i)
+    out += "    case " + std::to_string(i) + ": return " + call_prefix + std::to_string(i) + "(" + args + ");\n";
+  return out + "  }\n  return " + fallback + ";\n}\n\n";
+}
 }  // namespace
 
-std::string generate_solids_glsl(const std::vector<Solid>& solids) {
-  static const std::string vars[3] = {"p.x", "p.y", "p.z"};
+std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderFeatures& features) {
   std::size_t total_points = 0;
   for (const Solid& s : solids) total_points += s.points.size();
+  const std::string ns = std::to_string(solids.size());
   std::string out;
   out += "// tpps fragment program, part 2 of 4: generated from the scene's solids.\n";
-  out += "const int NUM_SOLIDS = " + std::to_string(solids.size()) + ";\n";
+  out += "const int NUM_SOLIDS = " + ns + ";\n";
   out += "uniform vec3 u_points[" + std::to_string(total_points) + "];  // control points, solid by solid\n";
-  out += "uniform vec3 u_colors[" + std::to_string(solids.size()) + "];\n\n";
+  out += "uniform vec3 u_colors[" + ns + "];\n";
+  if (features.bounds) out += "uniform vec3 u_bounds_lo[" + ns + "];\nuniform vec3 u_bounds_hi[" + ns + "];\n";
+  out += "\n";
   std::size_t offset = 0;
   for (std::size_t i = 0; i < solids.size(); ++i) {
     const Solid& s = solids[i];
-    out += "// solid " + std::to_string(i) + (s.preset.empty() ? " (weights)" : " (preset " + s.preset + ")") + "\n";
-    out += "vec3 solid_" + std::to_string(i) + "(vec3 p) {\n  return ";
-    for (std::size_t k = 0; k < s.points.size(); ++k) {
-      if (k) out += "\n       + ";
-      out += "u_points[" + std::to_string(offset + k) + "] * " + expr::to_glsl(*s.weights[k], vars) +
-             "  /* " + s.point_names[k] + " */";
+    const std::string id = std::to_string(i);
+    out += "// solid " + id + (s.preset.empty() ? " (weights)" : " (preset " + s.preset + ")") + "\n";
+    out += "vec3 solid_" + id + "(vec3 p) {\n  return " + weighted_sum(s, offset, s.weights, "       ") + ";\n}\n\n";
+    if (features.derivatives) {
+      out += "// M and its partial derivatives dM/du, dM/dv, dM/dw (symbolic, from the weights).\n";
+      out += "vec3 solid_eval_" + id + "(vec3 p, out mat3 dM) {\n";
+      for (int var = 0; var < 3; ++var) {
+        std::vector<expr::NodePtr> d;
+        for (const auto& f : s.weights) d.push_back(expr::derivative(f, var));
+        out += "  dM[" + std::to_string(var) + "] = " + weighted_sum(s, offset, d, "          ") + ";\n";
+      }
+      out += "  return solid_" + id + "(p);\n}\n\n";
     }
-    out += ";\n}\n\n";
     offset += s.points.size();
   }
-  out += "// M(u, v, w) of solid `s`.\nvec3 solid_point(int s, vec3 p) {\n";
-  if (solids.size() == 1) {
-    out += "  return solid_0(p);\n}\n\n";
+  out += "// M(u, v, w) of solid `s`.\n";
+  out += dispatch("vec3 solid_point(int s, vec3 p)", "solid_", "p", solids.size(), "vec3(0.0)");
+  if (features.derivatives)
+    out += dispatch("vec3 solid_eval(int s, vec3 p, out mat3 dM)", "solid_eval_", "p, dM", solids.size(),
+                    "vec3(0.0)");
+  out += "vec3 solid_color(int s) { return u_colors[s]; }\n\n";
+  if (features.bounds) {
+    out += "// Where P→Q is inside solid s's bounding box (t range); false when it misses the box.\n";
+    out += "bool solid_span(int s, vec3 P, vec3 Q, out vec2 span) {\n"
+           "  vec3 D = Q - P;\n"
+           "  vec3 inv = 1.0 / D;\n"
+           "  vec3 a = (u_bounds_lo[s] - P) * inv, b = (u_bounds_hi[s] - P) * inv;\n"
+           "  vec3 lo = min(a, b), hi = max(a, b);\n"
+           "  span = vec2(max(max(lo.x, lo.y), max(lo.z, 0.0)), min(min(hi.x, hi.y), min(hi.z, 1.0)));\n"
+           "  return span.x <= span.y;\n}\n\n";
   } else {
-    out += "  switch (s) {\n";
-    for (std::size_t i = 0; i < solids.size(); ++i)
-      out += "    case " + std::to_string(i) + ": return solid_" + std::to_string(i) + "(p);\n";
-    out += "  }\n  return vec3(0.0);\n}\n\n";
+    out += "bool solid_span(int s, vec3 P, vec3 Q, out vec2 span) {\n  span = vec2(0.0, 1.0);\n  return true;\n}\n\n";
   }
-  out += "vec3 solid_color(int s) { return u_colors[s]; }\n";
-  out += "bool solid_may_hit(int s, vec3 P, vec3 Q) { return true; }\n\n";
+  if (features.curved_flags) {
+    out += "// Solids with a curved face (more Newton seeds).\nconst bool SOLID_CURVED[" + ns + "] = bool[](";
+    for (std::size_t i = 0; i < solids.size(); ++i)
+      out += std::string(i ? ", " : "") + (features.curved[i] ? "true" : "false");
+    out += ");\n\n";
+  }
+  if (features.planes) {
+    std::size_t total = 0;
+    std::string starts = "0";
+    for (std::size_t count : features.plane_counts) starts += ", " + std::to_string(total += count);
+    out += "// Outward face planes (n, d): inside when dot(n, x) <= d; per solid a range.\n";
+    out += "uniform vec4 u_planes[" + std::to_string(std::max<std::size_t>(total, 1)) + "];\n";
+    out += "uniform int u_plane_face[" + std::to_string(std::max<std::size_t>(total, 1)) + "];\n";
+    out += "const int PLANE_START[" + std::to_string(solids.size() + 1) + "] = int[](" + starts + ");\n\n";
+  }
   return out;
 }
 
-std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method) {
-  return shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids) + shader_file(method_file(method)) +
-         "\n" + shader_file("main.glsl");
+std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
+                                      const ShaderFeatures& features) {
+  return shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features) +
+         shader_file(method_file(method)) + "\n" + shader_file("main.glsl");
 }
 
 std::string vertex_program() { return shader_file("fullscreen.vert.glsl"); }

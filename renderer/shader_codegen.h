@@ -9,12 +9,24 @@
 
 namespace tpps {
 
+/// What a method needs generated beyond M itself: nothing more than the scene and the
+/// method use ("model no more than a scene needs").
+struct ShaderFeatures {
+  bool derivatives = false;   // solid_eval(): M and dM/du, dM/dv, dM/dw
+  bool bounds = false;        // per-solid bounding boxes (solid_span)
+  bool planes = false;        // face-plane arrays with per-solid ranges
+  std::vector<std::size_t> plane_counts;  // planes per solid
+  bool curved_flags = false;  // SOLID_CURVED[] constants
+  std::vector<bool> curved;
+};
+
 /// The generated part of a program: one function per solid, dispatch, counts.
-/// Only structure (weight expressions, point counts) enters the text.
-std::string generate_solids_glsl(const std::vector<Solid>& solids);
+/// Only structure (weight expressions, point and plane counts) enters the text.
+std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderFeatures& features);
 
 /// The complete fragment program: prelude + solids + method + main, from shaders/*.glsl.
-std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method);
+std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
+                                      const ShaderFeatures& features);
 
 /// The vertex program (a full-viewport triangle).
 std::string vertex_program();

@@ -1,11 +1,11 @@
-// tpps fragment program, part 4 of 4: one segment per fragment, nearest hit over all
-// solids, Lambert shading, and every output channel.
+// tpps fragment program, part 4 of 4: n x n stratified segments per pixel (u_samples),
+// nearest hit over all solids, Lambert shading, and every output channel.
 
 float positive_infinity() { return uintBitsToFloat(0x7f800000u); }
 
-// The segment of this fragment: the camera ray of the pixel (api.md "Pixel rays"), or the
-// segment stored at this texel in intersect mode.
-void fragment_segment(out vec3 P, out vec3 Q) {
+// The segment through sub-pixel position `sub` (0..1 in both axes, 0.5 = the centre) of this
+// fragment's pixel (api.md "Pixel rays"), or the segment stored at this texel (intersect mode).
+void fragment_segment(vec2 sub, out vec3 P, out vec3 Q) {
   if (u_mode == 1) {
     ivec2 texel = ivec2(gl_FragCoord.xy);
     P = texelFetch(u_seg_p, texel, 0).xyz;
@@ -13,7 +13,7 @@ void fragment_segment(out vec3 P, out vec3 Q) {
     return;
   }
   // gl_FragCoord has its origin at the bottom left; image rows count from the top.
-  vec2 image_xy = vec2(gl_FragCoord.x, float(u_size.y) - gl_FragCoord.y);
+  vec2 image_xy = vec2(floor(gl_FragCoord.x), float(u_size.y - 1) - floor(gl_FragCoord.y)) + sub;
   float sx = (2.0 * image_xy.x / float(u_size.x) - 1.0) * u_extent.x;
   float sy = (1.0 - 2.0 * image_xy.y / float(u_size.y)) * u_extent.y;
   if (u_orthographic == 1) {
@@ -25,22 +25,53 @@ void fragment_segment(out vec3 P, out vec3 Q) {
   }
 }
 
-void main() {
-  vec3 P, Q;
-  fragment_segment(P, Q);
+// Nearest hit of P→Q over all solids; `solid` is -1 on a miss.
+Hit trace(vec3 P, vec3 Q, out int solid, inout int iterations) {
   Hit best = no_hit();
-  int best_solid = -1;
-  int iterations = 0;
+  solid = -1;
   for (int s = 0; s < NUM_SOLIDS; ++s) {
-    if (!solid_may_hit(s, P, Q)) continue;
-    Hit h = method_intersect(s, P, Q);
+    vec2 span;
+    if (!solid_span(s, P, Q, span)) continue;
+    Hit h = method_intersect(s, P, Q, span);
     iterations += h.iterations;
-    if (h.hit && (best_solid < 0 || h.t_in < best.t_in)) {
+    if (h.hit && (solid < 0 || h.t_in < best.t_in)) {
       best = h;
-      best_solid = s;
+      solid = s;
     }
   }
-  if (best_solid < 0) {
+  return best;
+}
+
+void main() {
+  int n = u_mode == 1 ? 1 : int(sqrt(float(u_samples)) + 0.5);
+  int iterations = 0;
+  int covered = 0;
+  vec3 shaded_sum = vec3(0.0);
+  Hit first = no_hit();  // the nearest hit among the samples feeds the data channels
+  int first_solid = -1;
+  vec3 first_normal = vec3(0.0);
+  float first_length = 0.0;
+  for (int sy = 0; sy < n; ++sy) {
+    for (int sx = 0; sx < n; ++sx) {
+      vec3 P, Q;
+      fragment_segment((vec2(sx, sy) + 0.5) / float(n), P, Q);
+      int solid;
+      Hit h = trace(P, Q, solid, iterations);
+      if (solid < 0) continue;
+      vec3 normal = vec3(0.0);
+      if (u_want_normal == 1) normal = method_normal(solid, P, Q, h, -u_right, -u_up, normalize(u_forward));
+      float lambert = max(dot(normal, -u_light_dir), 0.0);
+      shaded_sum += solid_color(solid) * (0.15 + 0.85 * lambert);
+      covered += 1;
+      if (first_solid < 0 || h.t_in < first.t_in) {
+        first = h;
+        first_solid = solid;
+        first_normal = normal;
+        first_length = length(Q - P);
+      }
+    }
+  }
+  if (first_solid < 0) {
     out_color = u_background;
     out_depth = vec4(positive_infinity(), -1.0, -1.0, -1.0);
     out_normal = vec4(0.0, 0.0, 0.0, float(iterations));
@@ -48,15 +79,13 @@ void main() {
     out_exit = vec4(0.0, 0.0, 0.0, -1.0);
     return;
   }
-  vec3 n = vec3(0.0);
-  if (u_want_normal == 1) {
-    vec3 k = normalize(u_forward);
-    n = method_normal(best_solid, P, Q, best, -u_right, -u_up, k);  // the paper's i, j, k
-  }
-  float lambert = max(dot(n, -u_light_dir), 0.0);
-  out_color = vec4(solid_color(best_solid) * (0.15 + 0.85 * lambert), 1.0);
-  out_depth = vec4(best.t_in * length(Q - P), best.t_in, best.t_out, float(best_solid));
-  out_normal = vec4(n, float(iterations));
-  out_entry = vec4(best.uvw_in, float(best.face_in));
-  out_exit = vec4(best.uvw_out, float(best.face_out));
+  // Straight (not premultiplied) alpha: coverage over the background.
+  float coverage = float(covered) / float(n * n);
+  float alpha = coverage + (1.0 - coverage) * u_background.a;
+  vec3 rgb = (shaded_sum / float(n * n) + (1.0 - coverage) * u_background.a * u_background.rgb) / alpha;
+  out_color = vec4(rgb, alpha);
+  out_depth = vec4(first.t_in * first_length, first.t_in, first.t_out, float(first_solid));
+  out_normal = vec4(first_normal, float(iterations));
+  out_entry = vec4(first.uvw_in, float(first.face_in));
+  out_exit = vec4(first.uvw_out, float(first.face_out));
 }

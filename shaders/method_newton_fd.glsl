@@ -38,7 +38,7 @@ bool nfd_solve(int solid, int face, vec3 P, vec3 Q, out vec3 sigma, inout int it
   return false;
 }
 
-Hit method_intersect(int solid, vec3 P, vec3 Q) {
+Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   Hit h = no_hit();
   for (int face = 0; face < 6; ++face) {
     vec3 s;
@@ -61,7 +61,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q) {
 
 // δ(P, Q): distance from P to where P→Q enters the solid; negative when it misses.
 float nfd_distance(int solid, vec3 P, vec3 Q) {
-  Hit h = method_intersect(solid, P, Q);
+  Hit h = method_intersect(solid, P, Q, vec2(0.0, 1.0));
   return h.hit ? h.t_in * length(Q - P) : -1.0;
 }
 

@@ -1,6 +1,10 @@
 #version 450 core
 // tpps fragment program, part 1 of 4: the interface every method shares.
 // Assembled as prelude + generated solids + one method + main (renderer/shader_codegen.cpp).
+// A method file defines:
+//   Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span)   span: t range inside the
+//       solid's bounds (0..1 where the method has no bounds)
+//   vec3 method_normal(int solid, vec3 P, vec3 Q, Hit h, vec3 i, vec3 j, vec3 k)
 
 layout(location = 0) out vec4 out_color;   // R, G, B, A (A = coverage)
 layout(location = 1) out vec4 out_depth;   // Z (distance from P along the ray), t_in, t_out, solid
@@ -24,6 +28,7 @@ uniform vec3 u_light_dir;      // direction the light travels (normalized)
 uniform float u_delta;         // method_options.delta
 uniform int u_max_iterations;  // method_options.max_iterations
 uniform int u_want_normal;     // 0 skips the normal (intersect mode)
+uniform int u_samples;         // rays per pixel: 1, 4, 9 or 16 (stratified n x n)
 
 // What a method reports for one segment and one solid.
 struct Hit {
@@ -32,6 +37,7 @@ struct Hit {
   int face_in, face_out;   // 0..5 = u=0, u=1, v=0, v=1, w=0, w=1
   vec3 uvw_in, uvw_out;    // solid parameters at entry and exit
   int iterations;          // Newton steps spent on this segment
+  vec3 normal;             // outward normal at entry, when the method computes it there
 };
 
 Hit no_hit() {
@@ -44,6 +50,7 @@ Hit no_hit() {
   h.uvw_in = vec3(0.0);
   h.uvw_out = vec3(0.0);
   h.iterations = 0;
+  h.normal = vec3(0.0);
   return h;
 }
 
@@ -54,4 +61,18 @@ vec3 face_uvw(int face, vec2 xy) {
   if (face < 2) return vec3(c, xy.x, xy.y);
   if (face < 4) return vec3(xy.x, c, xy.y);
   return vec3(xy.x, xy.y, c);
+}
+
+// The two columns of dM (dM/du, dM/dv, dM/dw) that belong to the free parameters of `face`.
+void face_columns(mat3 dM, int face, out vec3 a, out vec3 b) {
+  if (face < 2) {
+    a = dM[1];
+    b = dM[2];
+  } else if (face < 4) {
+    a = dM[0];
+    b = dM[2];
+  } else {
+    a = dM[0];
+    b = dM[1];
+  }
 }

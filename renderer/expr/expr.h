@@ -51,19 +51,20 @@ struct Node {
 /// Throws ParseError on syntax errors, unknown names, wrong arity, non-finite numbers,
 /// text over kMaxExpressionBytes or nesting deeper than kMaxNesting.
 /// Columns count bytes. Nesting counts every recursion of the grammar: each parenthesis
-/// pair, call argument list, unary sign and `^` exponent adds one level.
+/// pair, call argument list, unary sign and `^` exponent adds one level. A number below
+/// double range (1e-400) reads as 0; `sign(x)` is accepted as well as the names above.
 NodePtr parse(std::string_view text);
 
-/// Evaluates in double precision.
+/// Evaluates in double precision with the std:: functions (pow = std::pow, min/max =
+/// std::fmin/fmax, sign(0) = 0). Throws std::invalid_argument for a malformed node.
 double eval(const Node& node, double u, double v, double w);
 
 /// Emits a GLSL `float` expression. var_names gives the GLSL spelling of u, v, w
 /// (e.g. {"p.x","p.y","p.z"}). Integer powers are emitted as products (GLSL pow is
 /// undefined for negative bases); numbers as float literals that GLSL accepts.
-/// Details: every operation is parenthesised, except that the left operand of a
-/// same-precedence left-associative chain is not re-wrapped ("(1.0-p.x-p.y)") and call
-/// arguments are not wrapped again ("sin(p.x+p.y)"). Literals are
-/// the double rounded to float, printed "%.9g" (plus ".0" when needed; negative ones in
+/// Details: every operation is parenthesised, except the left operand of a same-precedence
+/// left-associative chain ("(1.0-p.x-p.y)") and call arguments ("sin(p.x+p.y)"). Literals
+/// are the double rounded to float, printed "%.9g" (plus ".0" when needed; negative ones in
 /// parentheses). Constant integer exponents n: |n| <= 8 -> products of the base text, or
 /// 1.0 / products; larger n, or a base whose text is long -> pow(abs(b), n) (times sign(b)
 /// for odd n). Other exponents -> pow(b, e). var_names are inserted verbatim, so each must

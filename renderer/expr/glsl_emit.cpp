@@ -38,76 +38,106 @@ std::string glsl_float(double value) {
   return std::signbit(f) ? "(-" + text + ")" : text;
 }
 
+// Appends to one output string (returning strings per node would copy each subtree's text
+// once per level above it, which is quadratic for long chains).
 class Emitter {
  public:
-  explicit Emitter(const std::string (&names)[3]) : names_(names) {}
+  Emitter(const std::string (&names)[3], std::string& out) : names_(names), out_(out) {}
 
-  std::string emit(const Node& node, bool bare = false) {
+  void emit(const Node& node, bool bare = false) {
     detail::check_node(node);
     switch (node.op) {
-      case Op::Number: return glsl_float(node.value);
-      case Op::Var: return names_[node.var];
-      case Op::Neg: return "(-" + emit(*node.args[0]) + ")";
-      case Op::Pow: return emit_pow(*node.args[0], *node.args[1]);
-      case Op::Call: {
-        if (node.func == Func::Pow) return emit_pow(*node.args[0], *node.args[1]);
-        std::string out(func_name(node.func));
-        out += '(';
-        for (std::size_t i = 0; i < node.args.size(); ++i) {
-          if (i > 0) out += ", ";
-          out += emit(*node.args[i], true);  // the call's own parentheses delimit it
+      case Op::Number: out_ += glsl_float(node.value); return;
+      case Op::Var: out_ += names_[node.var]; return;
+      case Op::Neg:
+        out_ += "(-";
+        emit(*node.args[0]);
+        out_ += ')';
+        return;
+      case Op::Pow: emit_pow(*node.args[0], *node.args[1]); return;
+      case Op::Call:
+        if (node.func == Func::Pow) {
+          emit_pow(*node.args[0], *node.args[1]);
+          return;
         }
-        return out + ")";
-      }
+        out_ += func_name(node.func);
+        out_ += '(';
+        for (std::size_t i = 0; i < node.args.size(); ++i) {
+          if (i > 0) out_ += ", ";
+          emit(*node.args[i], true);  // the call's own parentheses delimit it
+        }
+        out_ += ')';
+        return;
       default: break;
     }
     static constexpr char kSymbols[] = {'+', '-', '*', '/'};
-    const char symbol = kSymbols[static_cast<int>(node.op) - static_cast<int>(Op::Add)];
-    std::string out = emit(*node.args[0], same_chain(node.op, node.args[0]->op));
-    out += symbol;
-    out += emit(*node.args[1]);
-    return bare ? out : "(" + out + ")";
+    if (!bare) out_ += '(';
+    emit(*node.args[0], same_chain(node.op, node.args[0]->op));
+    out_ += kSymbols[static_cast<int>(node.op) - static_cast<int>(Op::Add)];
+    emit(*node.args[1]);
+    if (!bare) out_ += ')';
   }
 
  private:
-  std::string emit_pow(const Node& base, const Node& exponent) {
+  void emit_pow(const Node& base, const Node& exponent) {
     if (is_constant(exponent)) {
       const double n = eval(exponent, 0.0, 0.0, 0.0);
       if (std::isfinite(n) && n == std::nearbyint(n) && std::fabs(n) <= kMaxExactInteger) {
-        return emit_integer_pow(base, n);
+        emit_integer_pow(base, n);
+        return;
       }
     }
-    return "pow(" + emit(base, true) + ", " + emit(exponent, true) + ")";
+    out_ += "pow(";
+    emit(base, true);
+    out_ += ", ";
+    emit(exponent, true);
+    out_ += ')';
   }
 
-  std::string emit_integer_pow(const Node& base, double n) {
-    if (n == 0) return "1.0";
-    // Emit the base once (emitting it twice per level would be exponential for nested
-    // powers); only binary operations differ between the bare and the wrapped form.
-    const std::string arg = emit(base, true);
+  void emit_integer_pow(const Node& base, double n) {
+    if (n == 0) {
+      out_ += "1.0";
+      return;
+    }
+    // Emit the base once, on its own (emitting it twice per level would be exponential for
+    // nested powers); only binary operations differ between the bare and the wrapped form.
+    std::string arg;
+    Emitter(names_, arg).emit(base, true);
     const bool binary_op = base.op == Op::Add || base.op == Op::Sub || base.op == Op::Mul ||
                            base.op == Op::Div;
     const std::string b = binary_op ? "(" + arg + ")" : arg;
     const double magnitude = std::fabs(n);
     if (magnitude <= kMaxProductExponent && b.size() <= kMaxRepeatedBaseBytes) {
-      if (magnitude == 1) return n > 0 ? b : "(1.0/" + b + ")";
-      std::string product = b;
-      for (int i = 1; i < static_cast<int>(magnitude); ++i) product += "*" + b;
-      return n > 0 ? "(" + product + ")" : "(1.0/(" + product + "))";
+      if (magnitude == 1) {
+        out_ += n > 0 ? b : "(1.0/" + b + ")";
+        return;
+      }
+      out_ += n > 0 ? "(" : "(1.0/(";
+      out_ += b;
+      for (int i = 1; i < static_cast<int>(magnitude); ++i) {
+        out_ += '*';
+        out_ += b;
+      }
+      out_ += n > 0 ? ")" : "))";
+      return;
     }
     // pow(x, y) is undefined for x < 0 in GLSL, so raise |b| and restore the sign for odd n.
-    const std::string power = "pow(abs(" + arg + "), " + glsl_float(n) + ")";
     const bool odd = std::fmod(magnitude, 2.0) == 1.0;
-    return odd ? "(sign(" + arg + ")*" + power + ")" : power;
+    if (odd) out_ += "(sign(" + arg + ")*";
+    out_ += "pow(abs(" + arg + "), " + glsl_float(n) + ")";
+    if (odd) out_ += ')';
   }
 
   const std::string (&names_)[3];
+  std::string& out_;
 };
 
 }  // namespace
 
 std::string to_glsl(const Node& node, const std::string (&var_names)[3]) {
-  return Emitter(var_names).emit(node);
+  std::string out;
+  Emitter(var_names, out).emit(node);
+  return out;
 }
 
 }  // namespace tpps::expr

@@ -165,6 +165,16 @@ TEST(ExprDerivativeKinkTest, NestedMinMaxStaysLinearInSize) {
   EXPECT_DOUBLE_EQ(eval(*derivative(e, 1), 0.5, 0.7, 0), 0.0);
 }
 
+TEST(ExprDerivativeKinkTest, LongProductChain) {
+  // d/du u^50 written as a 50-factor product: 50 u^49.
+  std::string text = "u";
+  for (int i = 1; i < 50; ++i) text += "*u";
+  const NodePtr d = derivative(parse(text), 0);
+  EXPECT_NEAR(eval(*d, 1.01, 0, 0), 50 * std::pow(1.01, 49), 1e-9);
+  const std::string names[3] = {"u", "v", "w"};
+  EXPECT_NE(to_glsl(*d, names).find("u*u"), std::string::npos);
+}
+
 TEST(ExprDerivativeKinkTest, SharedSubtreesAreDifferentiatedOnce) {
   // A DAG with 40 levels of doubling sharing: x_{k+1} = x_k * x_k. Without memoisation this
   // would take 2^40 steps; the value is u^(2^40) so evaluate at u = 1.

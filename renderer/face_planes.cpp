@@ -1,0 +1,97 @@
+#include "renderer/face_planes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "renderer/solid_checks.h"
+
+namespace tpps {
+
+namespace {
+constexpr int kGrid = 8;
+constexpr double kTolerance = 1e-9;  // relative to the solid's size
+
+std::string face_label(int face) {
+  static const char* names[6] = {"u=0", "u=1", "v=0", "v=1", "w=0", "w=1"};
+  return names[face];
+}
+
+std::vector<glm::dvec3> face_samples(const Solid& solid, int face) {
+  std::vector<glm::dvec3> out;
+  const double c = face & 1;
+  for (int i = 0; i <= kGrid; ++i)
+    for (int j = 0; j <= kGrid; ++j) {
+      const double x = double(i) / kGrid, y = double(j) / kGrid;
+      glm::dvec3 uvw = face < 2 ? glm::dvec3(c, x, y) : face < 4 ? glm::dvec3(x, c, y) : glm::dvec3(x, y, c);
+      out.push_back(evaluate_point(solid, uvw.x, uvw.y, uvw.z));
+    }
+  return out;
+}
+}  // namespace
+
+FaceAnalysis analyze_faces(const Solid& solid) {
+  FaceAnalysis a;
+  std::vector<glm::dvec3> samples[6];
+  glm::dvec3 centroid(0.0);
+  double size = 0.0;
+  std::size_t n = 0;
+  for (int f = 0; f < 6; ++f) {
+    samples[f] = face_samples(solid, f);
+    for (const glm::dvec3& x : samples[f]) {
+      centroid += x;
+      ++n;
+      size = std::max({size, std::abs(x.x), std::abs(x.y), std::abs(x.z)});
+    }
+  }
+  centroid /= double(n);
+  Bounds b = sampled_bounds(solid);
+  size = std::max(size, glm::length(b.hi - b.lo));
+  const double tol = kTolerance * size;
+
+  for (int f = 0; f < 6; ++f) {
+    const auto& s = samples[f];
+    std::size_t i0 = 0, i1 = 0, i2 = 0;
+    double best = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      for (std::size_t j = i + 1; j < s.size(); ++j)
+        if (double d = glm::length(s[j] - s[i]); d > best) best = d, i0 = i, i1 = j;
+    glm::dvec3 axis = best > tol ? (s[i1] - s[i0]) / best : glm::dvec3(0.0);
+    double area = 0.0;
+    for (std::size_t i = 0; i < s.size() && best > tol; ++i)
+      if (double d = glm::length(glm::cross(axis, s[i] - s[i0])); d > area) area = d, i2 = i;
+    if (best <= tol || area <= tol) {
+      a.face_degenerate[f] = true;
+      continue;
+    }
+    glm::dvec3 normal = glm::normalize(glm::cross(axis, s[i2] - s[i0]));
+    double offset = glm::dot(normal, s[i0]);
+    bool planar = std::all_of(s.begin(), s.end(), [&](const glm::dvec3& x) {
+      return std::abs(glm::dot(normal, x) - offset) <= tol;
+    });
+    a.face_planar[f] = planar;
+    if (!planar) {
+      if (a.reason.empty()) a.reason = "face " + face_label(f) + " is curved";
+      continue;
+    }
+    if (glm::dot(normal, centroid) > offset) normal = -normal, offset = -offset;  // outward
+    a.planes.push_back({f, normal, offset});
+  }
+  if (a.reason.empty()) {
+    for (const FacePlane& p : a.planes)
+      for (int f = 0; f < 6 && a.reason.empty(); ++f)
+        for (const glm::dvec3& x : samples[f])
+          if (glm::dot(p.normal, x) - p.offset > tol) {
+            a.reason = "the solid is not convex (face " + face_label(f) + " crosses the plane of face " +
+                       face_label(p.face) + ")";
+            break;
+          }
+  }
+  if (a.reason.empty() && a.planes.size() < 4) a.reason = "fewer than 4 planar faces";
+  a.convex_faceted = a.reason.empty();
+  if (!a.convex_faceted) a.planes.clear();
+  return a;
+}
+
+}  // namespace tpps

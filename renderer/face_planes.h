@@ -1,0 +1,33 @@
+#pragma once
+// Plan-time analysis of a solid's six parameter faces in double precision: which are planar,
+// which collapse (to an edge or a point), and — for convex faceted solids — the outward face
+// planes that the `planes` method clips against. No CGAL here (GPU request path).
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "renderer/scene.h"
+
+namespace tpps {
+
+/// An outward face plane: dot(normal, x) <= offset inside; `face` is the parameter face.
+struct FacePlane {
+  int face = -1;
+  glm::dvec3 normal{0.0};
+  double offset = 0.0;
+};
+
+struct FaceAnalysis {
+  bool convex_faceted = false;
+  std::string reason;               // why not, e.g. "face v=1 is curved"
+  std::vector<FacePlane> planes;    // valid when convex_faceted
+  bool face_degenerate[6] = {};     // the face collapses to an edge or a point
+  bool face_planar[6] = {};
+};
+
+/// Samples each face on a grid; planar within 1e-9 of the solid's size; convex when every
+/// sampled boundary point lies inside every face plane.
+FaceAnalysis analyze_faces(const Solid& solid);
+
+}  // namespace tpps
