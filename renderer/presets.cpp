@@ -12,6 +12,10 @@ const std::vector<Preset>& presets() {
        "A, B, B+C-A, C (base), D (apex)"},
       {"parallelepiped", {"A", "B", "C", "D"}, {"1-u-v-w", "u", "v", "w"},
        "A + edges AB, AC, AD"},
+      {"hexahedron", {"A", "B", "C", "D", "E", "F", "G", "H"},
+       {"(1-u)*(1-v)*(1-w)", "u*(1-v)*(1-w)", "u*v*(1-w)", "(1-u)*v*(1-w)", "(1-u)*(1-v)*w",
+        "u*(1-v)*w", "u*v*w", "(1-u)*v*w"},
+       "A..H: the trilinear brick (FEM); bottom A B C D (w=0), top E F G H (w=1); faces are bilinear patches"},
   };
   return table;
 }

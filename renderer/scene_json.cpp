@@ -75,11 +75,11 @@ void read_preset_solid(const json& value, const std::string& path, Solid& solid)
   solid.preset = string(value["preset"], join(path, "preset"));
   const Preset* preset = find_preset(solid.preset);
   if (!preset) {
-    std::string hint = nearest(solid.preset, {"tetrahedron", "prism", "pyramid", "parallelepiped"});
+    std::string hint = nearest(solid.preset, {"tetrahedron", "prism", "pyramid", "parallelepiped", "hexahedron"});
     throw UserError(join(path, "preset"),
                     "unknown preset '" + solid.preset + "'" +
                         (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                        " (presets: tetrahedron, prism, pyramid, parallelepiped)");
+                        " (presets: tetrahedron, prism, pyramid, parallelepiped, hexahedron)");
   }
   if (value.contains("weights"))
     throw UserError(join(path, "weights"), "not allowed with a preset (a preset defines its weights)");
@@ -96,7 +96,11 @@ void read_preset_solid(const json& value, const std::string& path, Solid& solid)
   }
   for (const auto& [name, unused] : points.items())
     if (std::find(preset->point_names.begin(), preset->point_names.end(), name) == preset->point_names.end())
-      throw UserError(join(ppath, name), "unknown point: preset '" + solid.preset + "' uses A, B, C, D");
+    {
+      std::string names;
+      for (const std::string& n : preset->point_names) names += (names.empty() ? "" : ", ") + n;
+      throw UserError(join(ppath, name), "unknown point: preset '" + solid.preset + "' uses " + names);
+    }
 }
 
 void read_weights_solid(const json& value, const std::string& path, Solid& solid) {
