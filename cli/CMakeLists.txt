@@ -6,3 +6,5 @@ set_target_properties(tpps PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_
 if(TARGET tpps_server)
   target_link_libraries(tpps PRIVATE tpps_server)
 endif()
+# Image reading and comparison (tpps compare / golden) use OpenImageIO directly.
+target_link_libraries(tpps PRIVATE OpenImageIO::OpenImageIO)

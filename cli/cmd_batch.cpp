@@ -1,0 +1,384 @@
+// `tpps batch INPUT -o DIR`: many scenes (a directory, a JSONL file or a turntable) through
+// one GL context. Bad jobs are reported and skipped over; outputs are written atomically and
+// recorded in a manifest, so a killed batch resumes where it stopped.
+#include <chrono>
+#include <filesystem>
+#include <future>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include <unistd.h>
+
+#include "cli/batch_jobs.h"
+#include "cli/batch_manifest.h"
+#include "cli/batch_names.h"
+#include "cli/batch_progress.h"
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "renderer/error.h"
+#include "renderer/image_encode.h"
+#include "renderer/render_api.h"
+#include "renderer/render_plan.h"
+#include "renderer/scene_json.h"
+
+namespace tpps::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+struct BatchArgs {
+  std::string input, output_dir, format, shard = "0/1", backend;
+  std::size_t turntable = 0;
+  int width = 0, height = 0;
+  bool force = false, quiet = false;
+};
+
+/// What happened to one job (one entry of batch-report.json).
+struct Outcome {
+  std::string status = "pending";  // ok | skipped | failed
+  std::string output, format, request_hash;
+  bool has_stats = false, cache_hit = false;
+  double compile_ms = 0, render_ms = 0, readback_ms = 0, encode_ms = 0, write_ms = 0, total_ms = 0;
+  std::optional<JobError> error;
+};
+
+/// A job whose draw is queued on the device (or, for CPU methods, already done).
+struct InFlight {
+  std::size_t slot = 0;
+  Clock::time_point start;
+  ImageFormat format = ImageFormat::Png;
+  Method method = Method::NewtonFd;
+  std::future<DrawResult> draw;
+  std::optional<RenderOutput> cpu;
+};
+
+class BatchRun {
+ public:
+  explicit BatchRun(const BatchArgs& a) : args_(a), shard_(parse_shard(a.shard)) {}
+
+  int run() {
+    collect();
+    Progress::Mode mode = args_.quiet                ? Progress::Mode::Quiet
+                          : ::isatty(STDOUT_FILENO) ? Progress::Mode::Bar
+                                                    : Progress::Mode::Lines;
+    progress_ = std::make_unique<Progress>(mode, std::cout, std::cerr, std::chrono::seconds(2));
+    progress_->start_rendering();
+    render_all();
+    if (first_start_) state_.elapsed_s = std::chrono::duration<double>(Clock::now() - *first_start_).count();
+    progress_->finish(state_);
+    write_report();
+    if (!args_.quiet) std::cout << summary() << std::endl;
+    return state_.failed ? kExitFailure : kExitOk;
+  }
+
+ private:
+  // Builds the job list, selects this shard's jobs and marks the complete ones skipped.
+  void collect() {
+    std::error_code ec;
+    fs::create_directories(args_.output_dir, ec);
+    if (!fs::is_directory(args_.output_dir))
+      throw UserError("-o", "cannot create output directory '" + args_.output_dir + "'", "bad_output");
+    std::vector<Job> all;
+    if (args_.turntable) all = jobs_from_turntable(args_.input, args_.turntable);
+    else if (fs::is_directory(args_.input)) all = jobs_from_directory(args_.input);
+    else all = jobs_from_jsonl(args_.input);
+    if (all.empty()) throw UserError("", "no jobs in '" + args_.input + "'", "bad_input");
+    assign_unique_names(all);
+    total_jobs_ = all.size();
+    for (Job& j : all)
+      if (shard_.selects(j.index)) jobs_.push_back(std::move(j));
+    outcomes_.resize(jobs_.size());
+    state_.total = jobs_.size();
+    load_manifests();
+    manifest_path_ = (fs::path(args_.output_dir) / (std::string(kManifestPrefix) + shard_.suffix() + ".json")).string();
+    for (std::size_t i = 0; i < jobs_.size(); ++i) prepare(i);
+    remove_stale_temporaries();
+  }
+
+  void load_manifests() {
+    for (const auto& entry : fs::directory_iterator(args_.output_dir)) {
+      const std::string file = entry.path().filename().string();
+      if (file.rfind(kManifestPrefix, 0) != 0 || entry.path().extension() != ".json") continue;
+      try {
+        manifest_.merge_json(parse_json_text(read_input(entry.path().string())));
+      } catch (const UserError&) {
+        // An unreadable manifest only costs re-renders.
+      }
+    }
+  }
+
+  // Applies the command-line overrides, names the output, and decides render vs skip.
+  void prepare(std::size_t i) {
+    Job& job = jobs_[i];
+    Outcome& o = outcomes_[i];
+    if (job.error) return;  // reported when its turn comes
+    nlohmann::json& request = job.request;
+    std::string format = !args_.format.empty() ? args_.format : job.format_hint;
+    if (request.is_object()) {
+      nlohmann::json& image = request["image"];
+      if (image.is_null()) image = nlohmann::json::object();
+      if (image.is_object()) {
+        if (!format.empty()) image["format"] = format;
+        else if (image.contains("format") && image["format"] == "exr") format = "exr";
+        if (args_.width) image["width"] = args_.width;
+        if (args_.height) image["height"] = args_.height;
+      }
+    }
+    if (format.empty()) format = "png";  // the default; an invalid image.format fails in parse_scene
+    o.format = format;
+    o.output = job.name + "." + format;
+    o.request_hash = request_hash(request, format);
+    if (args_.force) return;
+    const fs::path path = fs::path(args_.output_dir) / o.output;
+    if (!fs::is_regular_file(path)) return;
+    try {
+      if (manifest_.complete(o.output, o.request_hash, read_input(path.string()))) o.status = "skipped";
+    } catch (const UserError&) {
+      // unreadable: render it again
+    }
+  }
+
+  // A temporary file of an output we are about to write is a leftover of a killed run.
+  void remove_stale_temporaries() {
+    std::set<std::string> ours = {fs::path(manifest_path_).filename().string()};
+    for (const Outcome& o : outcomes_)
+      if (o.status == "pending" && !o.output.empty()) ours.insert(o.output);
+    for (const auto& entry : fs::directory_iterator(args_.output_dir)) {
+      const std::string file = entry.path().filename().string();
+      const auto pos = file.rfind(".tmp.");
+      if (pos == std::string::npos || !ours.count(file.substr(0, pos))) continue;
+      std::error_code ec;
+      fs::remove(entry.path(), ec);
+    }
+  }
+
+  RenderDevice& device() {
+    if (device_) return *device_;
+    if (device_error_) throw InternalError(*device_error_);
+    try {
+      device_ = std::make_unique<RenderDevice>(backend_options(args_.backend));
+    } catch (const std::exception& e) {
+      device_error_ = e.what();
+      throw;
+    }
+    return *device_;
+  }
+
+  void render_all() {
+    std::optional<InFlight> previous;
+    for (std::size_t i = 0; i < jobs_.size(); ++i) {
+      Outcome& o = outcomes_[i];
+      if (o.status == "skipped") {
+        ++state_.done;
+        ++state_.skipped;
+        progress_->update(state_);
+        continue;
+      }
+      if (jobs_[i].error) {
+        fail(i, *jobs_[i].error);
+        continue;
+      }
+      std::optional<InFlight> current = start(i);
+      // Encode and write the previous frame while the device draws this one.
+      if (previous) finish(*previous);
+      previous = std::move(current);
+    }
+    if (previous) finish(*previous);
+  }
+
+  // Parses and plans job `i` and queues its draw; nullopt when it failed already.
+  std::optional<InFlight> start(std::size_t i) {
+    InFlight f;
+    f.slot = i;
+    f.start = Clock::now();
+    first_start();
+    try {
+      Scene scene = parse_scene(jobs_[i].request);
+      f.format = scene.image.format;
+      f.method = resolve_method(scene.method, scene.solids);
+      if (method_info(f.method).shader_file.empty()) {
+        f.cpu = render_scene(device(), scene);
+      } else {
+        const unsigned outputs = f.format == ImageFormat::Png ? unsigned(kOutColor) : unsigned(kOutAll);
+        RenderPlan plan = plan_render(scene, outputs);
+        f.draw = device().submit(std::move(plan));
+      }
+      return f;
+    } catch (const UserError& e) {
+      fail(i, {e.path(), e.message(), e.kind()});
+    } catch (const std::exception& e) {
+      fail(i, {"", e.what(), "internal"});
+    }
+    return std::nullopt;
+  }
+
+  void finish(InFlight& f) {
+    Outcome& o = outcomes_[f.slot];
+    try {
+      std::vector<unsigned char> bytes;
+      DrawStats stats;
+      if (f.cpu) {
+        stats = f.cpu->stats;
+        bytes = std::move(f.cpu->bytes);
+        o.encode_ms = f.cpu->encode_ms;
+      } else {
+        DrawResult drawn = f.draw.get();
+        stats = drawn.stats;
+        const auto t0 = Clock::now();
+        ImageMetadata meta{{"renderer", stats.renderer}, {"backend", stats.backend}, {"method", to_string(f.method)}};
+        bytes = encode_image(drawn.frame, f.format, meta);
+        o.encode_ms = ms_between(t0, Clock::now());
+      }
+      const auto w0 = Clock::now();
+      write_file_atomic((fs::path(args_.output_dir) / o.output).string(), bytes);
+      manifest_.set(o.output, {o.request_hash, bytes.size(),
+                               content_hash({reinterpret_cast<const char*>(bytes.data()), bytes.size()})});
+      const std::string m = manifest_.to_json().dump(1);
+      write_file_atomic(manifest_path_, std::vector<unsigned char>(m.begin(), m.end()));
+      o.write_ms = ms_between(w0, Clock::now());
+      o.has_stats = true;
+      o.cache_hit = stats.cache_hit;
+      o.compile_ms = stats.compile_ms;
+      o.render_ms = stats.render_ms;
+      o.readback_ms = stats.readback_ms;
+      if (renderer_.empty()) {
+        renderer_ = stats.renderer;
+        backend_ = stats.backend;
+      }
+      if (!stats.cache_hit && stats.backend != "cpu") ++programs_compiled_;
+      o.status = "ok";
+      o.total_ms = ms_between(f.start, Clock::now());
+      ++state_.done;
+      ++state_.rendered;
+      state_.elapsed_s = std::chrono::duration<double>(Clock::now() - first_start()).count();
+      progress_->update(state_);
+    } catch (const UserError& e) {
+      fail(f.slot, {e.path(), e.message(), e.kind()});
+    } catch (const std::exception& e) {
+      fail(f.slot, {"", e.what(), "internal"});
+    }
+  }
+
+  Clock::time_point first_start() {
+    if (!first_start_) first_start_ = Clock::now();
+    return *first_start_;
+  }
+
+  void fail(std::size_t i, JobError error) {
+    Outcome& o = outcomes_[i];
+    o.status = "failed";
+    o.error = std::move(error);
+    ++state_.done;
+    ++state_.failed;
+    const std::string where = o.error->path.empty() ? "" : o.error->path + ": ";
+    progress_->message("tpps batch: job " + std::to_string(jobs_[i].index) + " (" + jobs_[i].source +
+                       ") failed: " + where + o.error->message);
+    progress_->update(state_);
+  }
+
+  std::string report_path() const {
+    return (fs::path(args_.output_dir) / ("batch-report" + shard_.suffix() + ".json")).string();
+  }
+
+  void write_report() {
+    nlohmann::json jobs = nlohmann::json::array();
+    for (std::size_t i = 0; i < jobs_.size(); ++i) {
+      const Outcome& o = outcomes_[i];
+      nlohmann::json j = {{"index", jobs_[i].index}, {"source", jobs_[i].source}, {"status", o.status}};
+      if (!o.output.empty()) j["output"] = o.output;
+      if (!o.request_hash.empty()) j["request_hash"] = o.request_hash;
+      if (o.has_stats) {
+        j["timings_ms"] = {{"compile", o.compile_ms}, {"render", o.render_ms}, {"readback", o.readback_ms},
+                           {"encode", o.encode_ms},   {"write", o.write_ms},   {"total", o.total_ms}};
+        j["cache_hit"] = o.cache_hit;
+      }
+      if (o.error) j["error"] = {{"path", o.error->path}, {"message", o.error->message}, {"kind", o.error->kind}};
+      jobs.push_back(std::move(j));
+    }
+    nlohmann::json report = {
+        {"tpps_version", TPPS_VERSION},
+        {"input", args_.input},
+        {"output_dir", args_.output_dir},
+        {"shard", std::to_string(shard_.index) + "/" + std::to_string(shard_.count)},
+        {"backend", backend_},
+        {"renderer", renderer_},
+        {"summary",
+         {{"jobs_total", total_jobs_},
+          {"jobs", jobs_.size()},
+          {"rendered", state_.rendered},
+          {"skipped", state_.skipped},
+          {"failed", state_.failed},
+          {"programs_compiled", programs_compiled_},
+          {"wall_s", state_.elapsed_s},
+          {"frames_per_s", frames_per_second(state_)}}},
+        {"jobs", std::move(jobs)}};
+    const std::string text = report.dump(2) + "\n";
+    write_file_atomic(report_path(), std::vector<unsigned char>(text.begin(), text.end()));
+  }
+
+  std::string summary() const {
+    char rate[64];
+    std::snprintf(rate, sizeof rate, "%.1f s (%.1f frames/s)", state_.elapsed_s, frames_per_second(state_));
+    return "batch: " + std::to_string(state_.total) + " jobs: " + std::to_string(state_.rendered) + " rendered, " +
+           std::to_string(state_.skipped) + " skipped, " + std::to_string(state_.failed) + " failed in " + rate +
+           "; " + std::to_string(programs_compiled_) + " program(s) compiled; report: " + report_path();
+  }
+
+  BatchArgs args_;
+  Shard shard_;
+  std::vector<Job> jobs_;
+  std::vector<Outcome> outcomes_;
+  std::size_t total_jobs_ = 0, programs_compiled_ = 0;
+  Manifest manifest_;
+  std::string manifest_path_, renderer_, backend_;
+  ProgressState state_;
+  std::unique_ptr<Progress> progress_;
+  std::unique_ptr<RenderDevice> device_;
+  std::optional<std::string> device_error_;
+  std::optional<Clock::time_point> first_start_;
+};
+}  // namespace
+
+static void register_batch(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<BatchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch",
+      "Render many scenes through one GL context: a directory of *.json scenes, a JSONL file\n"
+      "(one {\"scene\": SCENE|\"path.json\", \"output\": \"name\"} per line) or a turntable.\n"
+      "Outputs are written atomically into DIR with a manifest: a re-run skips complete ones.\n"
+      "Writes DIR/batch-report.json; exit 0 when every job succeeded, 1 when any failed.\n"
+      "  tpps batch scenes/ -o out/\n"
+      "  tpps batch jobs.jsonl -o out/ --format exr --shard 0/4\n"
+      "  tpps batch --turntable 120 examples/tetrahedron.json -o spin/ --width 320 --height 240");
+  cmd->add_option("input", args->input, "a directory of scenes, a .jsonl file, or (with --turntable) one scene")
+      ->required();
+  cmd->add_option("-o,--output-dir", args->output_dir, "output directory (created; outputs never leave it)")
+      ->required();
+  cmd->add_option("--turntable", args->turntable,
+                  "render N frames of the scene orbiting theta through a full turn (phi fixed)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  cmd->add_option("--format", args->format, "output format for every job (default: the scene's image.format)")
+      ->check(CLI::IsMember({"png", "exr"}));
+  cmd->add_option("--width", args->width, "image width for every job")->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", args->height, "image height for every job")->check(CLI::Range(1, 8192));
+  cmd->add_flag("--force", args->force, "re-render outputs even when the manifest says they are complete");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress and no summary (job failures still go to stderr)");
+  cmd->add_option("--shard", args->shard,
+                  "I/N: render only the jobs whose index = I (mod N), 0 <= I < N (e.g. a Kubernetes "
+                  "Indexed Job's $JOB_COMPLETION_INDEX)");
+  add_backend_option(*cmd, args->backend);
+  cmd->callback([args, &exit_code] {
+    exit_code = guarded("batch", [&] { return BatchRun(*args).run(); });
+  });
+}
+
+TPPS_REGISTER_COMMAND(50, register_batch);
+
+}  // namespace tpps::cli

@@ -1,0 +1,31 @@
+# Batch / compare / golden: helper unit tests, end-to-end tests of the real `tpps` binary
+# (tests/batch/cli_batch_test.py, Python 3 stdlib only) and the golden scenes per backend.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_executable(tpps_batch_helpers_test
+  batch_helpers_test.cpp
+  ${PROJECT_SOURCE_DIR}/cli/batch_names.cpp
+  ${PROJECT_SOURCE_DIR}/cli/batch_manifest.cpp
+  ${PROJECT_SOURCE_DIR}/cli/batch_progress.cpp
+  ${PROJECT_SOURCE_DIR}/cli/image_compare.cpp)
+target_link_libraries(tpps_batch_helpers_test PRIVATE tpps_core GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO)
+gtest_discover_tests(tpps_batch_helpers_test TEST_PREFIX "batch_helpers." DISCOVERY_TIMEOUT 60)
+
+set(TPPS_BATCH_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+foreach(test turntable broken_dir jsonl_names_shards kill_resume compare golden)
+  add_test(NAME batch_cli.${test}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_batch_test.py
+                   $<TARGET_FILE:tpps> ${PROJECT_SOURCE_DIR} ${TPPS_BATCH_WORK} ${test})
+  set_tests_properties(batch_cli.${test} PROPERTIES TIMEOUT 300 LABELS batch)
+endforeach()
+
+# The project's golden images (tests/golden, documented thresholds in each scene or the
+# defaults of `tpps golden`) through every backend; actual/diff images land in the build tree.
+# A backend this machine cannot create is skipped, not failed.
+foreach(backend egl-device egl-surfaceless osmesa)
+  add_test(NAME golden.${backend}
+           COMMAND $<TARGET_FILE:tpps> golden ${PROJECT_SOURCE_DIR}/tests/golden --backend ${backend}
+                   --output-dir ${CMAKE_CURRENT_BINARY_DIR}/golden-${backend})
+  set_tests_properties(golden.${backend} PROPERTIES TIMEOUT 300 LABELS golden
+                       SKIP_REGULAR_EXPRESSION "could not create a headless OpenGL")
+endforeach()
