@@ -14,6 +14,7 @@ struct Frame {
   std::vector<float> normal;  // N.x, N.y, N.z, iterations
   std::vector<float> entry;   // u, v, w, face (-1 miss)
   std::vector<float> exit;    // u, v, w, face
+  std::vector<float> more;    // 8 per pixel: out1, in2, out2, in3, out3, in4, out4, count
 };
 
 /// How long each stage took, for --stats, headers and metrics.

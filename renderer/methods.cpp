@@ -15,7 +15,7 @@ const std::vector<MethodInfo>& methods() {
        "Newton with the analytic Jacobian and watertight face borders"},
       {Method::Planes, "planes", "method_planes.glsl", true,
        "closed-form clipping against face planes (convex faceted solids)"},
-      {Method::March, "march", "method_march.glsl", false,
+      {Method::March, "march", "method_march.glsl", true,
        "robust marching with bisection (curvilinear, non-convex; all intervals)"},
       {Method::Exact, "exact", "", true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)"},
   };

@@ -23,7 +23,7 @@ std::string face_name(int face) {
 RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop) {
   const auto start = Clock::now();
   RenderOutput out;
-  const unsigned outputs = scene.image.format == ImageFormat::Png ? unsigned(kOutColor) : unsigned(kOutAll);
+  const unsigned outputs = scene.image.format == ImageFormat::Png ? unsigned(kOutColor) : unsigned(kOutAll & ~kOutIntervals);
   const Method method = resolve_method(scene.method, scene.solids);
   Frame frame;
   if (method_info(method).shader_file.empty()) {  // a CPU method

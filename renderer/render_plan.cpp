@@ -109,6 +109,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const std
 void add_method_uniforms(const MethodOptions& o, std::vector<UniformValue>& out) {
   out.push_back(floats("u_delta", 1, {static_cast<float>(o.delta)}));
   out.push_back(ints("u_max_iterations", 1, {o.max_iterations}));
+  out.push_back(ints("u_march_steps", 1, {o.steps}));
 }
 
 void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog) {
@@ -147,6 +148,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   u.push_back(floats("u_far", 1, {static_cast<float>(cam.far)}));
   u.push_back(ints("u_orthographic", 1, {cam.projection == Projection::Orthographic ? 1 : 0}));
   u.push_back(ints("u_want_normal", 1, {1}));
+  u.push_back(ints("u_want_params", 1, {(outputs & (kOutEntry | kOutExit)) ? 1 : 0}));
   u.push_back(ints("u_samples", 1, {scene.image.samples}));
   const glm::dvec4& bg = scene.image.background;
   u.push_back(floats("u_background", 4, {float(bg.r), float(bg.g), float(bg.b), float(bg.a)}));
@@ -168,7 +170,7 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
   plan.width = std::min(n, 1024);
   plan.height = (n + plan.width - 1) / plan.width;
   plan.flip_rows = false;
-  plan.outputs = kOutDepth | kOutNormal | kOutEntry | kOutExit;
+  plan.outputs = kOutDepth | kOutNormal | kOutEntry | kOutExit | kOutIntervals;
   plan.segment_p.assign(static_cast<std::size_t>(plan.width) * plan.height * 4, 0.0f);
   plan.segment_q = plan.segment_p;
   for (int i = 0; i < n; ++i) {
@@ -180,6 +182,7 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
   u.push_back(ints("u_mode", 1, {1}));
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
   u.push_back(ints("u_want_normal", 1, {0}));
+  u.push_back(ints("u_want_params", 1, {1}));
   u.push_back(ints("u_samples", 1, {1}));
   u.push_back(floats("u_background", 4, {0, 0, 0, 0}));
   u.push_back(floats("u_forward", 3, {0, 0, -1}));

@@ -26,7 +26,8 @@ enum OutputMask : unsigned {
   kOutNormal = 1u << 2,  // N.xyz, iterations
   kOutEntry = 1u << 3,   // uvw at entry, entry face
   kOutExit = 1u << 4,    // uvw at exit, exit face
-  kOutAll = 31u,
+  kOutIntervals = 1u << 5,  // intervals 2..4 and the interval count (two targets)
+  kOutAll = 63u,
 };
 
 /// A draw, ready for a backend.

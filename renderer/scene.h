@@ -53,6 +53,7 @@ struct ImageOptions {
 struct MethodOptions {
   double delta = 1e-3;
   int max_iterations = 100;
+  int steps = 64;  // march: samples along the segment inside the solid's bounds
 };
 
 struct Light {

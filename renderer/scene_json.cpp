@@ -154,11 +154,12 @@ Solid parse_solid(const json& value, const std::string& path, std::size_t index)
 namespace {
 
 MethodOptions parse_method_options(const json& value, const std::string& path) {
-  require_object(value, path, {"delta", "max_iterations"});
+  require_object(value, path, {"delta", "max_iterations", "steps"});
   MethodOptions o;
   if (value.contains("delta")) o.delta = number(value["delta"], join(path, "delta"), 1e-12, 0.5);
   if (value.contains("max_iterations"))
     o.max_iterations = static_cast<int>(integer(value["max_iterations"], join(path, "max_iterations"), 1, kMaxIterations));
+  if (value.contains("steps")) o.steps = static_cast<int>(integer(value["steps"], join(path, "steps"), 2, 4096));
   return o;
 }
 
@@ -227,7 +228,8 @@ ImageOptions parse_image(const json& value, const std::string& path) {
 }  // namespace
 
 Scene parse_scene(const json& request) {
-  require_object(request, "", {"solids", "camera", "image", "method", "method_options", "light"});
+  // "golden" holds `tpps golden` thresholds; renders ignore it (so golden scenes render as is).
+  require_object(request, "", {"solids", "camera", "image", "method", "method_options", "light", "golden"});
   Scene scene;
   if (!request.contains("solids")) throw UserError("solids", "required field is missing");
   const json& solids = request["solids"];

@@ -77,6 +77,8 @@ void main() {
     out_normal = vec4(0.0, 0.0, 0.0, float(iterations));
     out_entry = vec4(0.0, 0.0, 0.0, -1.0);
     out_exit = vec4(0.0, 0.0, 0.0, -1.0);
+    out_more0 = vec4(-1.0);
+    out_more1 = vec4(-1.0, -1.0, -1.0, 0.0);
     return;
   }
   // Straight (not premultiplied) alpha: coverage over the background.
@@ -88,4 +90,6 @@ void main() {
   out_normal = vec4(first_normal, float(iterations));
   out_entry = vec4(first.uvw_in, float(first.face_in));
   out_exit = vec4(first.uvw_out, float(first.face_out));
+  out_more0 = first.more[0];
+  out_more1 = vec4(first.more[1].xyz, float(max(first.count, 1)));
 }

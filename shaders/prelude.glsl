@@ -11,6 +11,8 @@ layout(location = 1) out vec4 out_depth;   // Z (distance from P along the ray),
 layout(location = 2) out vec4 out_normal;  // world normal x, y, z; Newton iterations
 layout(location = 3) out vec4 out_entry;   // u, v, w at entry; entry face (0..5, -1 = miss)
 layout(location = 4) out vec4 out_exit;    // u, v, w at exit; exit face
+layout(location = 5) out vec4 out_more0;   // interval ends: out1, in2, out2, in3 (multi-interval methods)
+layout(location = 6) out vec4 out_more1;   // out3, in4, out4, interval count
 
 uniform int u_mode;            // 0: camera rays; 1: segments read from u_seg_p / u_seg_q
 uniform ivec2 u_size;          // target size in pixels
@@ -27,7 +29,9 @@ uniform vec4 u_background;     // colour of pixels whose ray misses every solid
 uniform vec3 u_light_dir;      // direction the light travels (normalized)
 uniform float u_delta;         // method_options.delta
 uniform int u_max_iterations;  // method_options.max_iterations
+uniform int u_march_steps;     // method_options.steps (march)
 uniform int u_want_normal;     // 0 skips the normal (intersect mode)
+uniform int u_want_params;     // 0: the entry/exit (u, v, w) channels are not read back
 uniform int u_samples;         // rays per pixel: 1, 4, 9 or 16 (stratified n x n)
 
 // What a method reports for one segment and one solid.
@@ -38,6 +42,8 @@ struct Hit {
   vec3 uvw_in, uvw_out;    // solid parameters at entry and exit
   int iterations;          // Newton steps spent on this segment
   vec3 normal;             // outward normal at entry, when the method computes it there
+  int count;               // intervals along the segment (1 for convex methods)
+  vec4 more[2];            // interval ends beyond the first entry (see hit_add_interval)
 };
 
 Hit no_hit() {
@@ -51,7 +57,37 @@ Hit no_hit() {
   h.uvw_out = vec3(0.0);
   h.iterations = 0;
   h.normal = vec3(0.0);
+  h.count = 0;
+  h.more[0] = vec4(-1.0);
+  h.more[1] = vec4(-1.0);
   return h;
+}
+
+// Appends the interval [a, b] (in increasing t): the first sets the entry, every one the
+// exit. Endpoints after the first entry are kept in more[] as a flat list:
+// out1, in2, out2, in3, out3, in4, out4, (count, written by main).
+void hit_set_more(inout Hit h, int index, float value) {
+  h.more[index / 4][index % 4] = value;
+}
+
+void hit_add_interval(inout Hit h, float a, float b, int face_a, int face_b, vec3 uvw_a, vec3 uvw_b,
+                      vec3 normal_a) {
+  int k = h.count;
+  if (k == 0) {
+    h.hit = true;
+    h.t_in = a;
+    h.face_in = face_a;
+    h.uvw_in = uvw_a;
+    h.normal = normal_a;
+    hit_set_more(h, 0, b);
+  } else if (k <= 3) {
+    hit_set_more(h, 2 * k - 1, a);
+    hit_set_more(h, 2 * k, b);
+  }
+  h.count = k + 1;
+  h.t_out = b;
+  h.face_out = face_b;
+  h.uvw_out = uvw_b;
 }
 
 // The (u, v, w) of face `face` at free parameters xy (u=const: x=v, y=w; v=const: x=u, y=w;

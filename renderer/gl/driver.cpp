@@ -32,7 +32,7 @@ Driver::Driver(std::unique_ptr<Platform> platform)
 
 Driver::~Driver() {
   for (auto& [key, program] : programs_) gl_.DeleteProgram(program);
-  if (target_w_) gl_.DeleteTextures(5, targets_);
+  if (target_w_) gl_.DeleteTextures(kTargets, targets_);
   if (segment_textures_[0]) gl_.DeleteTextures(2, segment_textures_);
   gl_.DeleteQueries(2, queries_);
   gl_.DeleteFramebuffers(1, &fbo_);
@@ -109,22 +109,22 @@ GLuint Driver::program_for(const RenderPlan& plan, DrawStats& stats) {
 
 void Driver::ensure_targets(int width, int height) {
   if (width == target_w_ && height == target_h_) return;
-  if (target_w_) gl_.DeleteTextures(5, targets_);
-  gl_.GenTextures(5, targets_);
+  if (target_w_) gl_.DeleteTextures(kTargets, targets_);
+  gl_.GenTextures(kTargets, targets_);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < kTargets; ++i) {
     gl_.BindTexture(GL_TEXTURE_2D, targets_[i]);
     gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, targets_[i], 0);
   }
-  const GLenum buffers[5] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
-                             GL_COLOR_ATTACHMENT3, GL_COLOR_ATTACHMENT4};
-  gl_.DrawBuffers(5, buffers);
+  GLenum buffers[kTargets];
+  for (int i = 0; i < kTargets; ++i) buffers[i] = GL_COLOR_ATTACHMENT0 + i;
+  gl_.DrawBuffers(kTargets, buffers);
   GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
-    gl_.DeleteTextures(5, targets_);
+    gl_.DeleteTextures(kTargets, targets_);
     target_w_ = target_h_ = 0;
     throw InternalError("float render targets " + std::to_string(width) + "x" +
                         std::to_string(height) + " are not supported (framebuffer incomplete)");
@@ -220,24 +220,32 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   Frame frame;
   frame.width = plan.width;
   frame.height = plan.height;
-  std::vector<float>* groups[5] = {&frame.color, &frame.depth, &frame.normal, &frame.entry, &frame.exit};
+  // Groups in target order; the interval group spans targets 5 and 6 (interleaved per pixel).
+  std::vector<float>* groups[6] = {&frame.color, &frame.depth, &frame.normal, &frame.entry, &frame.exit, &frame.more};
   const std::size_t row_floats = static_cast<std::size_t>(plan.width) * 4;
-  std::vector<float> rows;
+  const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
+  std::vector<float> rows(row_floats * plan.height);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 4);
+  auto read_target = [&](int target, float* out, std::size_t stride, std::size_t offset) {
+    gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + target);
+    gl_.ReadPixels(0, 0, plan.width, plan.height, GL_RGBA, GL_FLOAT, rows.data());
+    for (int y = 0; y < plan.height; ++y) {
+      const int src_row = plan.flip_rows ? plan.height - 1 - y : y;
+      const float* src = rows.data() + row_floats * src_row;
+      for (int x = 0; x < plan.width; ++x)
+        std::memcpy(out + (static_cast<std::size_t>(y) * plan.width + x) * stride + offset, src + 4 * x,
+                    4 * sizeof(float));
+    }
+  };
   for (int i = 0; i < 5; ++i) {
     if (!(plan.outputs & (1u << i))) continue;
-    std::vector<float>& out = *groups[i];
-    out.resize(row_floats * plan.height);
-    gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + i);
-    if (!plan.flip_rows) {
-      gl_.ReadPixels(0, 0, plan.width, plan.height, GL_RGBA, GL_FLOAT, out.data());
-      continue;
-    }
-    rows.resize(out.size());
-    gl_.ReadPixels(0, 0, plan.width, plan.height, GL_RGBA, GL_FLOAT, rows.data());
-    for (int y = 0; y < plan.height; ++y)
-      std::memcpy(out.data() + row_floats * y, rows.data() + row_floats * (plan.height - 1 - y),
-                  row_floats * sizeof(float));
+    groups[i]->resize(pixels * 4);
+    read_target(i, groups[i]->data(), 4, 0);
+  }
+  if (plan.outputs & kOutIntervals) {
+    frame.more.resize(pixels * 8);
+    read_target(5, frame.more.data(), 8, 0);
+    read_target(6, frame.more.data(), 8, 4);
   }
   check("reading back");
   stats.readback_ms = ms_since(read_start);

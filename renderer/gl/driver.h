@@ -64,7 +64,8 @@ class Driver {
   std::map<std::uint64_t, GLuint> programs_;
   GLuint vao_ = 0, fbo_ = 0;
   GLuint queries_[2] = {};
-  GLuint targets_[5] = {};
+  static constexpr int kTargets = 7;
+  GLuint targets_[kTargets] = {};
   GLuint segment_textures_[2] = {};
   int target_w_ = 0, target_h_ = 0;
 };

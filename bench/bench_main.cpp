@@ -1,0 +1,156 @@
+// tpps_bench: scenes × methods × resolutions, side by side in one run: compile, render,
+// read-back and encode times, Mrays/s, and depth error against the exact oracle (faceted
+// scenes). Writes JSON rows; bench/plot.py draws the charts.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bench/bench_null.h"
+#include "renderer/accuracy/accuracy_report.h"
+#include "renderer/face_planes.h"
+#include "renderer/image_encode.h"
+#include "renderer/render_device.h"
+#include "renderer/render_plan.h"
+#include "renderer/scene_json.h"
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+struct Config {
+  std::string label;   // series name in the chart
+  std::string method;  // "null" or a method name
+  double delta = 1e-3;
+  int max_iterations = 100;
+  std::string sweep;   // which parameter this row sweeps ("" = defaults)
+};
+
+std::vector<Config> configs(bool faceted, bool quick) {
+  std::vector<Config> c = {{"null", "null", 1e-3, 100, ""},
+                           {"newton-fd", "newton-fd", 1e-3, 100, ""},
+                           {"newton", "newton", 1e-3, 100, ""},
+                           {"march", "march", 1e-3, 100, ""}};
+  if (faceted) c.push_back({"planes", "planes", 1e-3, 100, ""});
+  if (!quick) {
+    c.push_back({"newton-fd", "newton-fd", 1e-2, 100, "delta"});
+    c.push_back({"newton-fd", "newton-fd", 1e-4, 100, "delta"});
+    c.push_back({"newton-fd", "newton-fd", 1e-3, 10, "max_iterations"});
+    c.push_back({"newton", "newton", 1e-3, 3, "max_iterations"});
+    c.push_back({"newton", "newton", 1e-3, 6, "max_iterations"});
+  }
+  return c;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+json scene_with(json scene, const Config& c, int w, int h) {
+  scene["image"]["width"] = w;
+  scene["image"]["height"] = h;
+  scene["image"]["format"] = "png";
+  if (c.method != "null") scene["method"] = c.method;
+  else scene["method"] = "newton";
+  scene["method_options"] = {{"delta", c.delta}, {"max_iterations", c.max_iterations}};
+  return scene;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tpps_bench: speed and accuracy of every method on the same scenes, in one run.\n"
+               "  build/tpps_bench --quick -o bench/results/bench-quick.json\n"
+               "  build/tpps_bench -o bench/results/bench.json && python3 bench/plot.py bench/results/bench.json"};
+  bool quick = false;
+  int repeats = 3;
+  std::string output = "bench/results/bench.json";
+  std::string examples = std::string(TPPS_SOURCE_DIR) + "/examples";
+  int accuracy_w = 320, accuracy_h = 240;
+  app.add_flag("--quick", quick, "640x480 only, default parameters only");
+  app.add_option("--repeats", repeats, "timed renders per row (median reported)")->check(CLI::Range(1, 50));
+  app.add_option("-o,--output", output, "JSON rows");
+  app.add_option("--examples", examples, "directory with the scene files");
+  CLI11_PARSE(app, argc, argv);
+
+  const std::vector<std::string> scenes = {"tetrahedron", "prism", "cylinder-sector"};
+  std::vector<std::pair<int, int>> sizes = {{640, 480}};
+  if (!quick) sizes.push_back({1920, 1080});
+
+  tpps::RenderDevice device(tpps::gl::platform_options_from_env({}));
+  std::cerr << "tpps_bench on " << device.renderer() << " (" << device.backend() << ")\n";
+  json rows = json::array();
+  for (const std::string& name : scenes) {
+    std::ifstream in(examples + "/" + name + ".json");
+    if (!in) {
+      std::cerr << "missing scene " << name << "\n";
+      return 2;
+    }
+    json base = json::parse(in);
+    const bool faceted = tpps::analyze_faces(tpps::parse_scene(base).solids[0]).convex_faceted;
+    for (const Config& c : configs(faceted, quick)) {
+      // Accuracy once per configuration, at a fixed resolution, against the oracle.
+      json accuracy = nullptr;
+      if (faceted && c.method != "null") {
+        tpps::Scene s = tpps::parse_scene(scene_with(base, c, accuracy_w, accuracy_h));
+        tpps::AccuracyOptions opt;
+        opt.method = s.method;
+        tpps::AccuracyReport r = tpps::run_accuracy(device, s, opt);
+        json full = tpps::accuracy_json(r);
+        accuracy = {{"width", accuracy_w}, {"height", accuracy_h}, {"coverage", full["coverage"]},
+                    {"depth", full["depth"]}, {"normal", full["normal"]}};
+      }
+      for (auto [w, h] : sizes) {
+        tpps::Scene s = tpps::parse_scene(scene_with(base, c, w, h));
+        tpps::RenderPlan plan = tpps::plan_render(s, tpps::kOutColor);
+        if (c.method == "null") plan = tpps::bench::null_plan(std::move(plan));
+        tpps::DrawResult first = device.draw(plan);  // compiles (or hits the cache)
+        std::vector<double> render, readback;
+        tpps::DrawResult last;
+        for (int i = 0; i < repeats; ++i) {
+          last = device.draw(plan);
+          render.push_back(last.stats.render_ms);
+          readback.push_back(last.stats.readback_ms);
+        }
+        const auto t0 = Clock::now();
+        std::vector<unsigned char> png = tpps::encode_png(last.frame, {});
+        const double encode_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        const double render_ms = median(render);
+        json row = {{"scene", name},
+                    {"width", w},
+                    {"height", h},
+                    {"series", c.label},
+                    {"method", c.method},
+                    {"sweep", c.sweep},
+                    {"delta", c.delta},
+                    {"max_iterations", c.max_iterations},
+                    {"compile_ms", first.stats.compile_ms},
+                    {"render_ms", render_ms},
+                    {"render_ms_min", *std::min_element(render.begin(), render.end())},
+                    {"readback_ms", median(readback)},
+                    {"encode_ms", encode_ms},
+                    {"mrays_per_s", double(w) * h / render_ms / 1000.0},
+                    {"renderer", device.renderer()},
+                    {"accuracy", accuracy}};
+        std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  t_err_max %s\n", name.c_str(), w,
+                     h, c.label.c_str(), c.sweep.empty() ? "" : (c.sweep + "=" + (c.sweep == "delta" ? std::to_string(c.delta) : std::to_string(c.max_iterations))).c_str(),
+                     render_ms, row["mrays_per_s"].get<double>(),
+                     accuracy.is_null() ? "-" : accuracy["depth"]["t"]["max"].dump().c_str());
+        rows.push_back(row);
+      }
+    }
+  }
+  std::ofstream out(output + ".tmp");
+  out << json{{"rows", rows}, {"repeats", repeats}, {"quick", quick}}.dump(1) << "\n";
+  out.close();
+  std::rename((output + ".tmp").c_str(), output.c_str());
+  std::cerr << "wrote " << output << "\n";
+  return 0;
+}

@@ -1,0 +1,11 @@
+#pragma once
+// The cost floor: a plan with the same targets, tiles and read-back as a real one, whose
+// fragment program only writes constants.
+#include "renderer/render_plan.h"
+
+namespace tpps::bench {
+
+/// `plan` with its fragment program replaced by the null program.
+RenderPlan null_plan(RenderPlan plan);
+
+}  // namespace tpps::bench

@@ -1,0 +1,133 @@
+// Every GPU method on known answers: the paper's example, a non-convex solid's intervals,
+// applicability errors, auto's choice, several solids, anti-aliased coverage.
+#include <gtest/gtest.h>
+
+#include "renderer/error.h"
+#include "renderer/render_api.h"
+#include "renderer/render_plan.h"
+#include "renderer/scene_json.h"
+
+namespace tpps {
+namespace {
+
+using nlohmann::json;
+
+RenderDevice& device() {
+  static RenderDevice d(gl::PlatformOptions{});
+  return d;
+}
+
+json paper_solid() {
+  return json::parse(R"({"preset": "tetrahedron",
+      "points": {"A": [0,0,0], "B": [3,5,0], "C": [8,3,0], "D": [4,2,7]}})");
+}
+
+// Quarter annulus, radii 1..2, height 1: not convex.
+json annulus() {
+  return json::parse(R"J({"points": {"O": [0,0,0], "X": [1,0,0], "Y": [0,1,0], "Z": [0,0,1]},
+      "weights": {"X": "(1+v)*cos(u*pi/2)", "Y": "(1+v)*sin(u*pi/2)", "Z": "w"}})J");
+}
+
+std::vector<SegmentHit> run(const json& solid, const json& segments, const std::string& method) {
+  json r = {{"solid", solid}, {"segments", segments}, {"method", method}};
+  return intersect_hits(device(), parse_intersect_request(r));
+}
+
+class EveryMethod : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryMethod, PaperWorkedExample) {
+  auto hits = run(paper_solid(), {{{7, 5, 4}, {0, 1, 2}}}, GetParam());
+  ASSERT_TRUE(hits[0].hit);
+  const double tol = GetParam() == "march" ? 2e-5 : 1e-5;
+  EXPECT_NEAR(hits[0].t_in, 9.0 / 22, tol);
+  EXPECT_NEAR(hits[0].t_out, 12.0 / 19, tol);
+  EXPECT_EQ(face_name(hits[0].face_in), "u=0");
+  EXPECT_EQ(face_name(hits[0].face_out), "u=1");
+  EXPECT_NEAR(hits[0].uvw_in.y, 0.25, 1e-4);
+  EXPECT_NEAR(hits[0].uvw_in.z, 5.0 / 11, 1e-4);
+  EXPECT_NEAR(hits[0].uvw_out.y, 4.0 / 9, 1e-4);
+  EXPECT_NEAR(hits[0].uvw_out.z, 52.0 / 133, 1e-4);
+  auto miss = run(paper_solid(), {{{20, 20, 20}, {21, 20, 25}}}, GetParam());
+  EXPECT_FALSE(miss[0].hit);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, EveryMethod, ::testing::Values("newton-fd", "newton", "planes", "march", "auto"));
+
+TEST(Methods, MarchReportsEveryIntervalOfANonConvexSolid) {
+  // x + y = 1.2 at z = 0.5 crosses the annulus twice (analytic ends below).
+  auto hits = run(annulus(), {{{-0.5, 1.7, 0.5}, {1.7, -0.5, 0.5}}}, "march");
+  ASSERT_TRUE(hits[0].hit);
+  ASSERT_EQ(hits[0].intervals.size(), 2u);
+  const double r = std::sqrt(1.44 - 0.88);  // roots of t² − 1.2t + 0.22 (r = 1) in x
+  const double x1 = (1.2 - r) / 2, x2 = (1.2 + r) / 2;
+  auto s = [](double x) { return (x + 0.5) / 2.2; };
+  EXPECT_NEAR(hits[0].intervals[0].first, s(0.0), 1e-5);
+  EXPECT_NEAR(hits[0].intervals[0].second, s(x1), 1e-5);
+  EXPECT_NEAR(hits[0].intervals[1].first, s(x2), 1e-5);
+  EXPECT_NEAR(hits[0].intervals[1].second, s(1.2), 1e-5);
+}
+
+TEST(Methods, PlanesRefusesCurvedSolids) {
+  try {
+    run(annulus(), {{{0, 0, 0}, {1, 1, 1}}}, "planes");
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.kind(), "not_renderable");
+    EXPECT_EQ(e.path(), "solid");
+    EXPECT_NE(e.message().find("curved"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Methods, AutoPicksPlanesForFacetedAndNewtonForCurved) {
+  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(paper_solid(), "s", 0)}), Method::Planes);
+  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(annulus(), "s", 0)}), Method::Newton);
+  json hex = json::parse(R"({"preset": "hexahedron", "points": {"A": [0,0,0], "B": [1,0,0], "C": [1,1,0],
+      "D": [0,1,0], "E": [0,0,1], "F": [1,0,1], "G": [1,1,1], "H": [0,1,1]}})");
+  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(hex, "s", 0)}), Method::Planes);  // a unit cube
+  hex["points"]["G"] = {1.3, 1.2, 1.4};  // bilinear faces now
+  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(hex, "s", 0)}), Method::Newton);
+}
+
+// Two unit cubes along x; an orthographic camera looking down -z sees both.
+json two_cubes(const std::string& method, int samples) {
+  auto cube = [](double x0, double z0) {
+    return json{{"preset", "parallelepiped"},
+                {"points", {{"A", {x0, 0, z0}}, {"B", {x0 + 1, 0, z0}}, {"C", {x0, 1, z0}}, {"D", {x0, 0, z0 + 1}}}}};
+  };
+  return {{"solids", {cube(0, 0), cube(0.5, 1)}},  // the second overlaps the first in x, higher up
+          {"camera", {{"eye", {0.77, 0.52, 10}}, {"target", {0.77, 0.52, 0}}, {"projection", "orthographic"}, {"height", 2.0}}},
+          {"image", {{"width", 64}, {"height", 64}, {"samples", samples}}},
+          {"method", method}};
+}
+
+TEST(Methods, NearestSolidWins) {
+  for (const char* method : {"newton-fd", "newton", "planes", "march"}) {
+    DrawResult r = device().draw(plan_render(parse_scene(two_cubes(method, 1)), kOutAll));
+    // Pixel column at x ≈ 0.75 (both cubes): the upper one (solid 1, top at z = 2) is nearer.
+    const int centre = 32 * 64 + 32;
+    EXPECT_EQ(static_cast<int>(r.frame.depth[4 * centre + 3]), 1) << method;
+    EXPECT_NEAR(r.frame.depth[4 * centre], 8.0, 1e-3) << method;
+    // x ≈ 0.1 only the lower cube: solid 0 at depth 9.
+    const int left = 32 * 64 + 12;
+    EXPECT_EQ(static_cast<int>(r.frame.depth[4 * left + 3]), 0) << method;
+    EXPECT_NEAR(r.frame.depth[4 * left], 9.0, 1e-3) << method;
+  }
+}
+
+TEST(Methods, SamplesGiveFractionalCoverageAtEdges) {
+  DrawResult one = device().draw(plan_render(parse_scene(two_cubes("planes", 1)), kOutColor));
+  DrawResult aa = device().draw(plan_render(parse_scene(two_cubes("planes", 16)), kOutColor));
+  int partial = 0;
+  double sum1 = 0, sum16 = 0;
+  for (int i = 0; i < 64 * 64; ++i) {
+    const float a = aa.frame.color[4 * i + 3];
+    partial += a > 0.01f && a < 0.99f;
+    sum1 += one.frame.color[4 * i + 3];
+    sum16 += a;
+  }
+  EXPECT_GT(partial, 20);                   // the silhouette is anti-aliased
+  EXPECT_NEAR(sum16, sum1, 0.05 * sum1);    // same area either way
+}
+
+}  // namespace
+}  // namespace tpps
