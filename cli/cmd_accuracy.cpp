@@ -1,0 +1,79 @@
+// `tpps accuracy SCENE.json --method M [--against exact] [-o report.json] [--heatmap x.png]`:
+// a method measured against the exact oracle, pixel by pixel.
+#include <iostream>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "renderer/accuracy/accuracy_report.h"
+#include "renderer/image_encode.h"
+#include "renderer/scene_json.h"
+
+namespace tpps::cli {
+
+namespace {
+struct AccuracyArgs {
+  std::string scene, method, against = "exact", output, heatmap, backend;
+  int width = 0, height = 0;
+  double ambiguous_ulps = Tolerance{}.ambiguous_ulps, depth_relative = Tolerance{}.depth_relative;
+};
+
+int run_accuracy_command(const AccuracyArgs& a) {
+  nlohmann::json request = parse_json_text(read_input(a.scene));
+  if (request.is_object()) {
+    if (!a.method.empty()) request["method"] = a.method;
+    if (a.width || a.height) {
+      auto& image = request["image"];
+      if (image.is_null()) image = nlohmann::json::object();
+      if (image.is_object()) {
+        if (a.width) image["width"] = a.width;
+        if (a.height) image["height"] = a.height;
+      }
+    }
+  }
+  Scene scene = parse_scene(request);
+  AccuracyOptions options;
+  options.method = scene.method;
+  options.against = parse_method(a.against, "--against");
+  options.tolerance = {a.ambiguous_ulps, a.depth_relative};
+  options.heatmap = !a.heatmap.empty();
+  RenderDevice device(backend_options(a.backend));
+  const AccuracyReport report = run_accuracy(device, scene, options);
+  const std::string text = accuracy_json(report).dump(2) + "\n";
+  if (a.output.empty()) {
+    std::cout << text;
+  } else {
+    write_file_atomic(a.output, std::vector<unsigned char>(text.begin(), text.end()));
+    const Tally& t = report.tally;
+    std::cout << a.output << ": " << t.segments << " pixels, " << t.wrong << " wrong, " << t.ambiguous
+              << " ambiguous, max |dt| " << report.t_error.max << "\n";
+  }
+  if (options.heatmap) write_file_atomic(a.heatmap, encode_png(report.heatmap, {{"method", to_string(report.method)}}));
+  return kExitOk;
+}
+}  // namespace
+
+static void register_accuracy(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<AccuracyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "accuracy",
+      "Compare a method with the exact oracle through the same pixel rays (coverage, depth, normal,\n"
+      "solver statistics) and print the report as JSON.\n"
+      "  tpps accuracy examples/tetrahedron.json --method newton-fd --heatmap errors.png");
+  cmd->add_option("scene", args->scene, "scene JSON file, or - for stdin")->required();
+  cmd->add_option("--method", args->method, "method under test (overrides \"method\")");
+  cmd->add_option("--against", args->against, "reference method (default exact)");
+  cmd->add_option("-o,--output", args->output, "write the JSON report here instead of stdout");
+  cmd->add_option("--heatmap", args->heatmap, "write a PNG of where the errors are");
+  cmd->add_option("--width", args->width, "image width (overrides image.width)")->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", args->height, "image height (overrides image.height)")->check(CLI::Range(1, 8192));
+  cmd->add_option("--ambiguous-ulps", args->ambiguous_ulps, "ambiguity radius in float32 ulps of the scene size")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--depth-tolerance", args->depth_relative, "depth tolerance, relative to the solid's diameter")
+      ->check(CLI::PositiveNumber);
+  add_backend_option(*cmd, args->backend);
+  cmd->callback([args, &exit_code] { exit_code = guarded("accuracy", [&] { return run_accuracy_command(*args); }); });
+}
+
+TPPS_REGISTER_COMMAND(40, register_accuracy);
+
+}  // namespace tpps::cli

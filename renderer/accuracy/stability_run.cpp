@@ -1,0 +1,66 @@
+#include "renderer/accuracy/stability_run.h"
+
+#include <cstdio>
+
+#include "renderer/accuracy/trace.h"
+#include "renderer/cpu_methods.h"
+#include "renderer/oracle/polytope.h"
+
+namespace tpps {
+
+std::vector<StabilityRow> run_stability(RenderDevice& device, const std::vector<StabilityFamily>& families,
+                                        const std::vector<Method>& methods, const Tolerance& tolerance,
+                                        const MethodOptions& options) {
+  std::vector<StabilityRow> rows;
+  for (const StabilityFamily& family : families) {
+    std::vector<std::vector<SegmentHit>> exact;
+    std::vector<std::vector<Polytope>> polytopes;
+    for (const StabilityCase& c : family.cases) {
+      exact.push_back(exact_intersect(c.solid, c.segments));
+      polytopes.push_back({solid_polytope(c.solid, "")});
+    }
+    for (Method method : methods) {
+      StabilityRow row{family.name, method, {}};
+      for (std::size_t k = 0; k < family.cases.size(); ++k) {
+        const StabilityCase& c = family.cases[k];
+        const auto hits = trace_segments(device, {c.solid}, c.segments, method, options);
+        for (std::size_t i = 0; i < hits.size(); ++i)
+          row.tally.add(compare_hit(hits[i], exact[k][i], c.segments[i], polytopes[k], tolerance));
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+nlohmann::json stability_json(const std::vector<StabilityRow>& rows, const Tolerance& tolerance) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const StabilityRow& r : rows) {
+    const Tally& t = r.tally;
+    out.push_back({{"family", r.family},           {"method", to_string(r.method)},
+                   {"segments", t.segments},       {"agree", t.agree},
+                   {"wrong", t.wrong},             {"wrong_holes", t.wrong_holes},
+                   {"wrong_spurious", t.wrong_spurious}, {"wrong_depth", t.wrong_depth},
+                   {"ambiguous", t.ambiguous},     {"non_finite", t.non_finite},
+                   {"both_hit", t.both_hit},       {"max_t_error", t.max_t_error}});
+  }
+  return {{"tolerance", {{"ambiguous_ulps", tolerance.ambiguous_ulps}, {"depth_relative", tolerance.depth_relative}}},
+          {"rows", std::move(out)}};
+}
+
+std::string stability_markdown(const std::vector<StabilityRow>& rows) {
+  std::string md =
+      "| family | method | segments | wrong (holes / spurious / depth) | ambiguous | NaN/Inf | max t error |\n"
+      "|---|---|---:|---:|---:|---:|---:|\n";
+  for (const StabilityRow& r : rows) {
+    const Tally& t = r.tally;
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %s | %ld | %ld (%ld / %ld / %ld) | %ld | %ld | %.3g |\n", r.family.c_str(),
+                  to_string(r.method).c_str(), t.segments, t.wrong, t.wrong_holes, t.wrong_spurious, t.wrong_depth,
+                  t.ambiguous, t.non_finite, t.max_t_error);
+    md += line;
+  }
+  return md;
+}
+
+}  // namespace tpps
