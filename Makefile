@@ -16,9 +16,13 @@ $(BUILD)/build.ninja: CMakeLists.txt | deps
 build: deps $(BUILD)/build.ninja
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# The main job: the HTTP render service (viewer page at /, API in api.md). Ctrl-C stops it.
+HOST ?= 127.0.0.1
+PORT ?= 8080
 run: build
-	@mkdir -p out
-	@$(BUILD)/tpps render examples/tetrahedron.json -o out/tetrahedron.png --stats
+	@echo "tpps: serving on http://$(HOST):$(PORT)/  (open it for the viewer; Ctrl-C stops)"
+	@echo "  try: curl -s --json @examples/tetrahedron.json http://$(HOST):$(PORT)/v1/render -o tetrahedron.png"
+	@exec $(BUILD)/tpps serve --host $(HOST) --port $(PORT)
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j 1

@@ -8,16 +8,16 @@ namespace tpps {
 
 const std::vector<MethodInfo>& methods() {
   static const std::vector<MethodInfo> table = {
-      {Method::Auto, "auto", "", true, "picks the best available method for the scene"},
-      {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", true,
+      {Method::Auto, "auto", "", {}, true, "picks the best available method for the scene"},
+      {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", {}, true,
        "the paper's method: six face systems, Newton with a finite-difference Jacobian"},
-      {Method::Newton, "newton", "method_newton.glsl", true,
+      {Method::Newton, "newton", "method_newton.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
        "Newton with the analytic Jacobian and watertight face borders"},
-      {Method::Planes, "planes", "method_planes.glsl", true,
+      {Method::Planes, "planes", "method_planes.glsl", {}, true,
        "closed-form clipping against face planes (convex faceted solids)"},
-      {Method::March, "march", "method_march.glsl", true,
+      {Method::March, "march", "method_march.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
        "robust marching with bisection (curvilinear, non-convex; all intervals)"},
-      {Method::Exact, "exact", "", true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)"},
+      {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)"},
   };
   return table;
 }

@@ -13,6 +13,7 @@ struct MethodInfo {
   Method method;
   std::string name;         // as in JSON: "newton-fd"
   std::string shader_file;  // shaders/<file> for GPU methods; empty for CPU methods
+  std::vector<std::string> shader_includes;  // shared shaders/ files placed before it
   bool available;           // false: named in the schema, not built yet
   std::string summary;      // one line for --help and errors
 };

@@ -66,9 +66,9 @@ Program build_program(const std::vector<Solid>& solids, Method method, const std
   }
   if (!fd) prog.origin = 0.5 * (lo + hi);
   std::vector<FaceAnalysis> faces;
-  if (method == Method::Planes || method == Method::Newton)
+  if (method == Method::Planes || method == Method::Newton || method == Method::March)
     for (const Solid& s : solids) faces.push_back(analyze_faces(s));
-  if (method == Method::Newton) {
+  if (method == Method::Newton || method == Method::March) {
     f.curved_flags = true;
     for (const FaceAnalysis& a : faces) f.curved.push_back(!a.convex_faceted);
   }

@@ -21,6 +21,8 @@ json parse_json_text(std::string_view text) {
   } catch (const json::parse_error& e) {
     throw UserError("", std::string("invalid JSON at byte ") + std::to_string(e.byte) + ": " +
                             e.what(), "invalid_json");
+  } catch (const json::exception& e) {  // e.g. out_of_range for 1e400
+    throw UserError("", std::string("invalid JSON: ") + e.what(), "invalid_json");
   }
 }
 

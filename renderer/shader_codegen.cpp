@@ -113,8 +113,9 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
 
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
                                       const ShaderFeatures& features) {
-  return shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features) +
-         shader_file(method_file(method)) + "\n" + shader_file("main.glsl");
+  std::string program = shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features);
+  for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
+  return program + shader_file(method_file(method)) + "\n" + shader_file("main.glsl");
 }
 
 std::string vertex_program() { return shader_file("fullscreen.vert.glsl"); }

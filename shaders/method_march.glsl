@@ -1,40 +1,13 @@
 // tpps fragment program, part 3 of 4: method "march" — robust for curvilinear and
-// non-convex solids. Steps along the segment inside the solid's bounds, classifies each
-// sample as inside/outside by solving M(u, v, w) = X (Newton, warm-started from the previous
-// sample), and bisects where the class changes. Reports every interval (up to 4 here).
+// non-convex solids; reports every interval (up to 4 in the outputs). The face roots that
+// Newton finds (all seeds, all faces) and u_march_steps uniform samples inside the solid's
+// bounds span cut the segment into pieces; each piece is classified inside/outside by
+// solving M(u, v, w) = X at its midpoint (warm-started). A class change at a root is a
+// boundary exactly there; at a plain sample_index (a root Newton missed) it is found by bisection.
 
-const float kMarchBand = 1e-6;  // parameters within [-band, 1 + band] count as inside
+const int kMaxRoots = 16;
 
-// Solves M(p) = X for p starting at `p`; true when it converged (p then holds the root).
-bool march_invert(int solid, vec3 X, inout vec3 p, inout int iterations) {
-  for (int i = 0; i < 16; ++i) {
-    mat3 dM;
-    vec3 r = solid_eval(solid, p, dM) - X;
-    float det = determinant(dM);
-    if (!(abs(det) > 1e-30)) return false;
-    vec3 step = inverse(dM) * r;
-    p -= step;
-    iterations += 1;
-    if (any(isnan(p)) || any(greaterThan(abs(p), vec3(8.0)))) return false;
-    if (length(step) < 1e-6) return true;
-  }
-  return false;
-}
-
-// Inside test of the point at t; `p` is the warm start and receives the parameters.
-bool march_inside(int solid, vec3 P, vec3 D, float t, inout vec3 p, inout int iterations) {
-  vec3 q = p;
-  bool ok = march_invert(solid, P + t * D, q, iterations);
-  if (!ok) {  // a cold start from the centre before calling it outside
-    q = vec3(0.5);
-    ok = march_invert(solid, P + t * D, q, iterations);
-  }
-  if (!ok) return false;
-  p = q;
-  return all(greaterThanEqual(q, vec3(-kMarchBand))) && all(lessThanEqual(q, vec3(1.0 + kMarchBand)));
-}
-
-// The parameter face nearest to p, and the outward-ish normal there (against `D` if entering).
+// The parameter face nearest to p, and the normal there (against D when entering).
 int march_face(int solid, vec3 p, vec3 D, bool entering, out vec3 normal) {
   vec3 c = clamp(p, 0.0, 1.0);
   vec3 dist = min(c, 1.0 - c);
@@ -59,52 +32,126 @@ int march_face(int solid, vec3 p, vec3 D, bool entering, out vec3 normal) {
 Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   Hit h = no_hit();
   vec3 D = Q - P;
-  int steps = max(u_march_steps, 2);
+  bool curved = SOLID_CURVED[solid];
+  // 1. Face roots, sorted by t, duplicates (shared edges, several seeds) merged.
+  float rt[kMaxRoots];
+  int rface[kMaxRoots];
+  vec3 ruvw[kMaxRoots];
+  int nroots = 0;
+  int nseeds = curved ? 5 : 1;
+  for (int face = 0; face < 6; ++face) {
+    for (int k = 0; k < nseeds; ++k) {
+      vec3 r, n;
+      if (!newton_face(solid, face, P, D, face_seed(k, span), curved, r, n, h.iterations)) continue;
+      if (!in_band(r)) continue;
+      r = clamp(r, 0.0, 1.0);
+      bool duplicate = false;
+      for (int j = 0; j < nroots; ++j) duplicate = duplicate || abs(rt[j] - r.z) < 1e-6;
+      if (duplicate || nroots == kMaxRoots) continue;
+      int j = nroots++;
+      while (j > 0 && rt[j - 1] > r.z) {
+        rt[j] = rt[j - 1];
+        rface[j] = rface[j - 1];
+        ruvw[j] = ruvw[j - 1];
+        --j;
+      }
+      rt[j] = r.z;
+      rface[j] = face;
+      ruvw[j] = face_uvw(face, r.xy);
+    }
+  }
+  // 2. Walk the pieces between consecutive breakpoints (roots and uniform samples).
+  int steps = max(u_march_steps, 1);
   float dt = (span.y - span.x) / float(steps);
+  int next_root = 0;
+  while (next_root < nroots && rt[next_root] <= span.x) ++next_root;
+  float a = span.x;
   vec3 p = vec3(0.5);
-  bool inside = march_inside(solid, P, D, span.x, p, h.iterations);
-  vec3 p_inside = p;
-  float start = span.x;  // start of the current interval
-  vec3 start_uvw = p;
+  bool have_prev = false, prev_inside = false;
+  float prev_mid = span.x;
+  vec3 prev_p = p;
+  bool a_is_root = false;
+  int a_root = -1;
+  float start = 0.0;
   int start_face = -1;
-  vec3 start_normal = -normalize(D);
-  if (inside && span.x > 0.0) {  // the box entry is already inside the solid: it is the boundary
-    start_face = march_face(solid, p, D, true, start_normal);
-  }
-  for (int i = 1; i <= steps; ++i) {
-    float t = span.x + dt * float(i);
-    vec3 q = p;
-    bool now = march_inside(solid, P, D, t, q, h.iterations);
-    if (now == inside) {
-      p = q;
-      if (now) p_inside = q;
-      continue;
+  vec3 start_uvw = vec3(0.0), start_normal = -normalize(D);
+  float touch = -1.0;
+  int sample_index = 1;
+  for (int guard = 0; guard < 4096 && a < span.y; ++guard) {
+    float b_sample = min(span.x + dt * float(sample_index), span.y);
+    bool b_is_root = next_root < nroots && rt[next_root] < b_sample;
+    float b = b_is_root ? rt[next_root] : b_sample;
+    float mid = 0.5 * (a + b);
+    vec3 q = a_is_root ? ruvw[a_root] : p;  // a root's parameters are the best warm start
+    bool inside = inside_at(solid, P, D, mid, q, h.iterations);
+    if (!inside && b_is_root) {  // thin pieces between roots: try from the far root too
+      vec3 q2 = ruvw[next_root];
+      if (inside_at(solid, P, D, mid, q2, h.iterations)) {
+        inside = true;
+        q = q2;
+      }
     }
-    // Bisect between t - dt (class `inside`) and t (class `now`).
-    float a = t - dt, b = t;
-    vec3 pin = inside ? p_inside : q;
-    for (int k = 0; k < 20; ++k) {
-      float m = 0.5 * (a + b);
-      vec3 r = pin;
-      bool c = march_inside(solid, P, D, m, r, h.iterations);
-      if (c) pin = r;
-      if (c == inside) a = m; else b = m;
+    if (!have_prev) {
+      if (inside) {  // inside from the first piece on
+        start = span.x;
+        start_uvw = q;
+        if (span.x > 0.0 || a_is_root) start_face = march_face(solid, q, D, true, start_normal);
+      }
+    } else if (inside != prev_inside) {
+      float boundary;
+      int face;
+      vec3 uvw, normal;
+      if (a_is_root) {
+        boundary = a;
+        face = rface[a_root];
+        uvw = ruvw[a_root];
+        face = march_face(solid, uvw, D, inside, normal);
+      } else {  // no root here: bisect between the two midpoints
+        float lo = prev_mid, hi = mid;
+        vec3 pin = inside ? q : prev_p;
+        for (int k = 0; k < 24; ++k) {
+          float m = 0.5 * (lo + hi);
+          vec3 r = pin;
+          bool c = inside_at(solid, P, D, m, r, h.iterations);
+          if (c) pin = r;
+          if (c == prev_inside) lo = m; else hi = m;
+        }
+        boundary = inside ? hi : lo;
+        uvw = clamp(pin, 0.0, 1.0);
+        face = march_face(solid, pin, D, inside, normal);
+      }
+      if (inside) {
+        start = boundary;
+        start_face = face;
+        start_uvw = uvw;
+        start_normal = normal;
+      } else {
+        hit_add_interval(h, start, boundary, start_face, face, start_uvw, uvw, start_normal);
+      }
+    } else if (a_is_root && !inside) {
+      touch = a;  // a root with outside on both sides: a tangent contact
     }
-    float boundary = inside ? a : b;  // the inside end of the bracket
-    if (!inside) {  // entering
-      start = boundary;
-      start_uvw = clamp(pin, 0.0, 1.0);
-      start_face = march_face(solid, pin, D, true, start_normal);
-    } else {  // leaving: close the interval
-      vec3 n_out;
-      int exit_face = march_face(solid, pin, D, false, n_out);
-      hit_add_interval(h, start, boundary, start_face, exit_face, start_uvw, clamp(pin, 0.0, 1.0), start_normal);
-    }
-    inside = now;
+    have_prev = true;
+    prev_inside = inside;
+    prev_mid = mid;
+    prev_p = q;
     p = q;
-    if (now) p_inside = q;
+    a_is_root = b_is_root;
+    a_root = b_is_root ? next_root : -1;
+    if (b_is_root) ++next_root;
+    else ++sample_index;
+    a = b;
   }
-  if (inside) hit_add_interval(h, start, span.y, start_face, -1, start_uvw, clamp(p, 0.0, 1.0), start_normal);
+  if (have_prev && prev_inside) {
+    int face = -1;
+    vec3 n;
+    if (span.y < 1.0) face = march_face(solid, p, D, false, n);
+    hit_add_interval(h, start, span.y, start_face, face, start_uvw, clamp(p, 0.0, 1.0), start_normal);
+  }
+  if (!h.hit && touch >= 0.0) {
+    vec3 n;
+    hit_add_interval(h, touch, touch, -1, -1, vec3(0.0), vec3(0.0), -normalize(D));
+  }
   return h;
 }
 

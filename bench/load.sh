@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# HTTP load bench of `tpps serve` (recorded, not asserted): a 512x512 PNG render of the
+# paper's tetrahedron, POSTed by wrk at concurrency 1, 4 and 16 over loopback, each level
+# bounded in time. Reports p50/p99 latency and requests/s, and splits the time of an
+# average request into queue wait, program compile, tile rendering, read-back and PNG
+# encode (from the deltas of /metrics). Writes a markdown report.
+#   bench/load.sh [TPPS_BINARY] [SECONDS_PER_LEVEL] [REPORT]
+#   defaults: build/tpps 30 bench/results/http-load.md
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+tpps=${1:-$here/../build/tpps}
+seconds=${2:-30}
+report=${3:-$here/results/http-load.md}
+levels=(1 4 16)
+command -v wrk > /dev/null || { echo "bench/load.sh: wrk not found (scripts/install-deps.sh installs it)" >&2; exit 1; }
+command -v curl > /dev/null || { echo "bench/load.sh: curl not found" >&2; exit 1; }
+export no_proxy='*' NO_PROXY='*'  # loopback only, never through a proxy
+
+work=$(mktemp -d)
+serve_pid=""
+cleanup() {
+  [ -n "$serve_pid" ] && kill -TERM "$serve_pid" 2> /dev/null && wait "$serve_pid" 2> /dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+# The queue holds every connection of the highest level: the bench measures queueing, not 503s.
+"$tpps" serve --host 127.0.0.1 --port 0 --queue 64 --deadline-ms 120000 --max-deadline-ms 120000 \
+  > "$work/serve.out" 2> "$work/serve.log" &
+serve_pid=$!
+for _ in $(seq 1 300); do
+  port=$(sed -n 's|.*http://127\.0\.0\.1:\([0-9]*\)/.*|\1|p' "$work/serve.out")
+  [ -n "$port" ] && curl -sf "http://127.0.0.1:$port/healthz" > "$work/health.json" 2> /dev/null && break
+  sleep 0.1
+done
+[ -s "$work/health.json" ] || { echo "bench/load.sh: tpps serve did not come up" >&2; cat "$work/serve.log" >&2; exit 1; }
+base="http://127.0.0.1:$port"
+
+cat > "$work/scene.json" << 'JSON'
+{"solids": [{"preset": "tetrahedron",
+             "points": {"A": [0, 0, 0], "B": [3, 5, 0], "C": [8, 3, 0], "D": [4, 2, 7]},
+             "color": [0.9, 0.55, 0.25]}],
+ "camera": {"orbit": {"theta": 2.0, "phi": 1.2, "radius": 13}},
+ "image": {"width": 512, "height": 512, "format": "png", "background": [0.08, 0.09, 0.11, 1]},
+ "method": "newton-fd"}
+JSON
+# Warm-up: compile the program once so the levels measure the steady state.
+curl -sf -H 'Content-Type: application/json' --data-binary @"$work/scene.json" "$base/v1/render" -o "$work/warm.png"
+
+cat > "$work/post.lua" << LUA
+local f = io.open("$work/scene.json", "r")
+wrk.method = "POST"
+wrk.body = f:read("*a")
+f:close()
+wrk.headers["Content-Type"] = "application/json"
+local non200 = 0
+function response(status, headers, body)
+  if status ~= 200 then non200 = non200 + 1 end
+end
+function done(summary, latency, requests)
+  io.write(string.format("RESULT %d %.3f %.3f %.3f %.3f %d %d\n", summary.requests, summary.duration / 1e6,
+    latency:percentile(50) / 1e3, latency:percentile(99) / 1e3, latency.mean / 1e3,
+    summary.errors.status + summary.errors.timeout + summary.errors.connect + summary.errors.read, non200))
+end
+LUA
+
+# sum and count of a stage of tpps_render_stage_seconds from /metrics
+stage_sums() {
+  curl -sf "$base/metrics" | awk '
+    /^tpps_render_stage_seconds_sum/ { match($0, /stage="[a-z_]+"/); s = substr($0, RSTART + 7, RLENGTH - 8); sum[s] = $2 }
+    /^tpps_render_stage_seconds_count\{stage="render"\}/ { n = $2 }
+    END { printf "%s %s %s %s %s %s\n", n, sum["queue_wait"], sum["compile"], sum["render"], sum["readback"], sum["encode"] }'
+}
+
+# Waits until the queue is empty and nothing renders (requests wrk left in flight at the end
+# of a level must not count as the next level's queue wait).
+drain() {
+  for _ in $(seq 1 600); do
+    curl -sf "$base/metrics" | grep -q '^tpps_queue_depth 0$' && curl -sf "$base/metrics" | grep -q '^tpps_renders_in_flight 0$' && return
+    sleep 0.2
+  done
+}
+
+rows=""
+for c in "${levels[@]}"; do
+  drain
+  threads=$(( c < 2 ? 1 : 2 ))
+  read -r n0 q0 k0 r0 b0 e0 <<< "$(stage_sums)"
+  out=$(wrk -t "$threads" -c "$c" -d "${seconds}s" --timeout 120s -s "$work/post.lua" "$base/v1/render")
+  read -r n1 q1 k1 r1 b1 e1 <<< "$(stage_sums)"
+  read -r _ reqs dur p50 p99 mean errors non200 <<< "$(grep '^RESULT' <<< "$out")"
+  split=$(awk -v n="$((n1 - n0))" -v q="$q0 $q1" -v k="$k0 $k1" -v r="$r0 $r1" -v b="$b0 $b1" -v e="$e0 $e1" '
+    function d(pair,   a) { split(pair, a, " "); return n > 0 ? (a[2] - a[1]) * 1000 / n : 0 }
+    BEGIN { printf "%.1f | %.1f | %.1f | %.1f | %.1f", d(q), d(k), d(r), d(b), d(e) }')
+  rps=$(awk -v r="$reqs" -v d="$dur" 'BEGIN { printf "%.2f", r / d }')
+  rows+="| $c | $reqs | $rps | $(printf '%.0f' "$p50") | $(printf '%.0f' "$p99") | $(printf '%.0f' "$mean") | $split | $non200 / $errors |"$'\n'
+  echo "concurrency $c: $reqs requests, $rps req/s, p50 ${p50} ms, p99 ${p99} ms" >&2
+done
+
+renderer=$(sed -n 's/.*"renderer":"\([^"]*\)".*/\1/p' "$work/health.json")
+backend=$(sed -n 's/.*"backend":"\([^"]*\)".*/\1/p' "$work/health.json")
+mkdir -p "$(dirname "$report")"
+{
+  echo "# HTTP load: 512×512 PNG, \`POST /v1/render\`"
+  echo
+  echo "Recorded by \`bench/load.sh\` on $(date -u +%Y-%m-%d), $(nproc) CPU cores, backend $backend, renderer"
+  echo "\`$renderer\`. wrk over loopback, ${seconds} s per level, one scene (the paper's tetrahedron,"
+  echo "\`newton-fd\`), program compiled once before the first level (so compile ≈ 0: camera and point"
+  echo "changes reuse the program). Server: \`tpps serve --queue 64\` (every connection admitted; no 503s)."
+  echo
+  echo "Latency is per request as wrk sees it (ms). The split is the mean per finished render, from"
+  echo "the deltas of \`tpps_render_stage_seconds\` in \`/metrics\` (ms): queue wait is time in the"
+  echo "bounded queue before the render thread picked the job up."
+  echo
+  echo "| concurrency | requests | req/s | p50 | p99 | mean | queue wait | compile | render | read-back | encode | non-200 / socket errors |"
+  echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  printf '%s' "$rows"
+  echo
+  echo "One render thread owns the GL context and llvmpipe already spreads one draw over every"
+  echo "core, so throughput is flat in concurrency and latency grows with the queue: at"
+  echo "concurrency c a request waits for about c−1 renders ahead of it. HTTP parsing, validation"
+  echo "and planning run on the HTTP threads and are not in the split (they are well under 1 ms)."
+  echo "wrk counts only requests that completed within the level, so at high concurrency the few"
+  echo "slowest requests of a level are cut off and p99 is an underestimate."
+} > "$report"
+echo "bench/load.sh: wrote $report" >&2

@@ -1,0 +1,79 @@
+// `tpps serve`: the HTTP render service (server/API-HTTP.md) until SIGTERM/SIGINT.
+#include <signal.h>
+
+#include <iostream>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "server/http_server.h"
+
+namespace tpps::cli {
+
+namespace {
+struct ServeArgs {
+  server::ServerOptions options;
+  std::string backend;
+};
+
+int run_serve(ServeArgs& a) {
+  a.options.platform = backend_options(a.backend);
+  a.options.log = &std::cerr;
+  // Block the stop signals in every thread (they inherit this mask) and wait for them here.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not end the process
+
+  server::HttpServer http(a.options);
+  const int port = http.bind();
+  http.start();
+  const std::string url = "http://" + (a.options.host.find(':') != std::string::npos ? "[" + a.options.host + "]" : a.options.host) +
+                          ":" + std::to_string(port) + "/";
+  std::cout << "tpps serve: listening on " << url << std::endl;
+  if (http.wait_ready(std::chrono::seconds(30)))
+    std::cerr << "tpps serve: GL context ready (" << http.service().device()->backend() << ", "
+              << http.service().device()->renderer() << ")" << std::endl;
+  else
+    std::cerr << "tpps serve: error: no GL context: " << http.service().device_error()
+              << "; /healthz and renders answer 503" << std::endl;
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  std::cerr << "tpps serve: " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
+            << ": no longer accepting; finishing queued jobs" << std::endl;
+  http.stop();
+  std::cerr << "tpps serve: stopped" << std::endl;
+  return kExitOk;
+}
+}  // namespace
+
+static void register_serve(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<ServeArgs>();
+  server::ServerOptions& o = args->options;
+  CLI::App* cmd = app.add_subcommand(
+      "serve", "Run the HTTP render service: POST /v1/render, /v1/intersect; GET /, /v1/presets, /healthz, /metrics.\n"
+               "  tpps serve --port 8080\n"
+               "  curl -s --json @examples/tetrahedron.json http://127.0.0.1:8080/v1/render -o out.png");
+  cmd->add_option("--host", o.host, "address to listen on")->default_val(o.host);
+  cmd->add_option("--port", o.port, "TCP port; 0 picks a free one (the URL is printed)")
+      ->default_val(o.port)->check(CLI::Range(0, 65535));
+  cmd->add_option("--queue", o.queue, "jobs that may wait for the render thread; beyond it 503 + Retry-After")
+      ->default_val(o.queue)->check(CLI::Range(1, 100000));
+  cmd->add_option("--deadline-ms", o.deadline_ms, "default deadline per job (queue wait + render); past it 504")
+      ->default_val(o.deadline_ms)->check(CLI::Range(1, 3600000));
+  cmd->add_option("--max-deadline-ms", o.max_deadline_ms, "the most a request may ask for with X-Deadline-Ms")
+      ->default_val(o.max_deadline_ms)->check(CLI::Range(1, 3600000));
+  cmd->add_option("--max-body", o.max_body, "largest request body in bytes; beyond it 413")
+      ->default_val(o.max_body)->check(CLI::Range(std::size_t{64}, std::size_t{1} << 30));
+  cmd->add_option("--max-pixels", o.max_pixels, "largest width*height (and intersect segment count); beyond it 422")
+      ->default_val(o.max_pixels)->check(CLI::Range(1LL, 1LL << 24));
+  cmd->add_option("--threads", o.threads, "HTTP worker threads (connections served at once)")
+      ->default_val(o.threads)->check(CLI::Range(2, 1024));
+  add_backend_option(*cmd, args->backend);
+  cmd->callback([args, &exit_code] { exit_code = guarded("serve", [&] { return run_serve(*args); }); });
+}
+
+TPPS_REGISTER_COMMAND(30, register_serve);
+
+}  // namespace tpps::cli

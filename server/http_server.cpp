@@ -1,0 +1,159 @@
+#include "server/http_server.h"
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/error.h"
+#include "server/routes.h"
+
+namespace tpps::server {
+
+namespace {
+// When the current request's headers arrived (set before routing; 0 for requests httplib
+// answers itself before routing, e.g. a 413 from Content-Length).
+thread_local Clock::time_point t_request_start{};
+
+std::mutex log_mutex;
+
+std::string utc_now() {
+  char buf[32];
+  std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Status codes httplib produces itself (unknown path, body too large, unparsable request).
+HttpError library_error(const ServerOptions& o, int status) {
+  switch (status) {
+    case 404: return {404, "not_found", "no such endpoint (see GET / and api.md)", ""};
+    case 413: return {413, "payload_too_large", "request body exceeds " + std::to_string(o.max_body) + " bytes (--max-body)", ""};
+    case 414: return {414, "uri_too_long", "request URI too long", ""};
+    case 400: return {400, "bad_request", "malformed HTTP request", ""};
+    default: return {status, "http_" + std::to_string(status), "HTTP error " + std::to_string(status), ""};
+  }
+}
+}  // namespace
+
+HttpServer::HttpServer(ServerOptions options) : service_(std::make_unique<Service>(std::move(options))) {
+  const ServerOptions& o = service_->options;
+  const std::size_t threads = static_cast<std::size_t>(std::max(2, o.threads));
+  http_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  http_.set_payload_max_length(o.max_body);
+  http_.set_keep_alive_max_count(1000);
+  http_.set_keep_alive_timeout(2);
+  http_.set_read_timeout(10, 0);
+  http_.set_write_timeout(10, 0);
+  http_.set_tcp_nodelay(true);
+  install_routes();
+}
+
+HttpServer::~HttpServer() { stop(); }
+
+void HttpServer::install_routes() {
+  Service* s = service_.get();
+  for (const Route& route : routes()) {
+    auto handler = [s, &route](const httplib::Request& req, httplib::Response& res) { run_route(route, *s, req, res); };
+    if (std::string(route.method) == "POST") {
+      http_.Post(route.path, handler);
+      // A GET on a POST endpoint: say which method it takes instead of 404.
+      http_.Get(route.path, [](const httplib::Request&, httplib::Response& res) {
+        res.set_header("Allow", "POST");
+        send_error(res, {405, "method_not_allowed", "this endpoint takes POST with a JSON body", ""});
+      });
+    } else {
+      http_.Get(route.path, handler);
+    }
+  }
+  http_.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+    t_request_start = Clock::now();
+    last_error_code().clear();
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  const ServerOptions* o = &service_->options;
+  http_.set_error_handler(httplib::Server::HandlerWithResponse(
+      [o](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;  // ours already
+        send_error(res, library_error(*o, res.status));
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  http_.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr e) {
+    std::string what = "unknown exception";
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      what = x.what();
+    } catch (...) {
+    }
+    send_error(res, {500, "internal_error", what, ""});
+  });
+  // Counted and logged just before the response is written (post-routing runs for every
+  // response, httplib's own errors included), so a client that reads /metrics right after
+  // an answer sees that answer counted.
+  http_.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) { log_request(req, res); });
+}
+
+void HttpServer::log_request(const httplib::Request& req, const httplib::Response& res) {
+  double seconds = 0.0;
+  if (t_request_start != Clock::time_point{})
+    seconds = std::chrono::duration<double>(Clock::now() - t_request_start).count();
+  t_request_start = {};
+  const std::string route = route_name(req.method, req.path);
+  service_->metrics.count_request(route, res.status, seconds);
+  if (!service_->options.log) return;
+  nlohmann::json line = {{"ts", utc_now()},     {"method", req.method},       {"path", req.path},
+                         {"route", route},      {"status", res.status},       {"ms", std::round(seconds * 1e6) / 1e3},
+                         {"bytes", res.body.size()}, {"remote", req.remote_addr}};
+  if (res.has_header("X-Program-Cache")) line["cache_hit"] = res.get_header_value("X-Program-Cache") == "hit";
+  if (res.has_header("X-Queue-Ms")) line["queue_ms"] = std::stod(res.get_header_value("X-Queue-Ms"));
+  if (res.has_header("X-Render-Ms")) line["render_ms"] = std::stod(res.get_header_value("X-Render-Ms"));
+  if (!last_error_code().empty()) line["error"] = last_error_code();
+  last_error_code().clear();
+  std::lock_guard lock(log_mutex);
+  *service_->options.log << line.dump() << "\n" << std::flush;
+}
+
+int HttpServer::bind() {
+  const ServerOptions& o = service_->options;
+  if (o.port == 0) port_ = http_.bind_to_any_port(o.host);
+  else port_ = http_.bind_to_port(o.host, o.port) ? o.port : -1;
+  if (port_ <= 0)
+    throw InternalError("cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                        " (address in use or not local?); choose another with --host/--port (0 = any free port)");
+  return port_;
+}
+
+void HttpServer::start() {
+  if (port_ <= 0) bind();
+  device_starter_ = std::thread([this] { service_->start_device(); });
+  listener_ = std::thread([this] { http_.listen_after_bind(); });
+}
+
+bool HttpServer::wait_ready(std::chrono::milliseconds timeout) const {
+  const auto until = Clock::now() + timeout;
+  while (service_->state() == DeviceState::Starting && Clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return service_->state() == DeviceState::Ready;
+}
+
+void HttpServer::stop() {
+  std::lock_guard lock(stop_mutex_);
+  if (stopped_) return;
+  stopped_ = true;
+  // httplib 0.11 has no wait_until_ready: a stop() that races listen_after_bind() must wait
+  // until the loop runs, or the loop would start after the stop and never end.
+  if (listener_.joinable()) {
+    for (int i = 0; i < 2000 && !http_.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    http_.stop();      // closes the listening socket; in-flight handlers run to the end
+    listener_.join();  // returns once the worker pool has drained
+  }
+  if (device_starter_.joinable()) device_starter_.join();
+  service_->stop_device();  // queued jobs are done by now; release the context
+}
+
+}  // namespace tpps::server

@@ -1,0 +1,207 @@
+// POST /v1/render and POST /v1/intersect: validate on the HTTP thread, run on the render
+// thread through the bounded queue, answer with the image / JSON and where the time went.
+#include <charconv>
+#include <cstdio>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/error.h"
+#include "renderer/gl/driver.h"
+#include "renderer/render_api.h"
+#include "renderer/scene_json.h"
+#include "server/connection_watch.h"
+#include "server/routes.h"
+
+namespace tpps::server {
+
+using nlohmann::json;
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A body is JSON when it says so (application/json or any +json type) or says nothing.
+void require_json(const httplib::Request& req) {
+  if (!req.has_header("Content-Type")) return;
+  std::string type = lower(req.get_header_value("Content-Type"));
+  type = type.substr(0, type.find(';'));
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  const bool plus_json = type.size() > 5 && type.compare(type.size() - 5, 5, "+json") == 0;
+  if (type == "application/json" || plus_json) return;
+  throw HttpError{415, "unsupported_media_type",
+                  "expected Content-Type: application/json, got '" + req.get_header_value("Content-Type") + "'",
+                  "Content-Type"};
+}
+
+// The render's deadline: X-Deadline-Ms (or ?deadline_ms=), capped by --max-deadline-ms.
+int deadline_ms(const Service& s, const httplib::Request& req) {
+  std::string text, where = "X-Deadline-Ms";
+  if (req.has_header("X-Deadline-Ms")) text = req.get_header_value("X-Deadline-Ms");
+  else if (req.has_param("deadline_ms")) text = req.get_param_value("deadline_ms"), where = "deadline_ms";
+  if (text.empty()) return s.options.deadline_ms;
+  long long ms = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), ms);
+  if (ec != std::errc() || end != text.data() + text.size() || ms <= 0)
+    throw HttpError{400, "invalid_header", "expected a positive number of milliseconds, got '" + text + "'", where};
+  return static_cast<int>(std::min<long long>(ms, s.options.max_deadline_ms));
+}
+
+// The body as JSON. nlohmann reports a number beyond double range ("1e400") as
+// out_of_range rather than parse_error, which parse_json_text does not catch: map it here.
+json parse_body(const httplib::Request& req) {
+  try {
+    return parse_json_text(req.body);
+  } catch (const json::out_of_range& e) {
+    throw UserError("", std::string("invalid JSON: ") + e.what(), "invalid_json");
+  }
+}
+
+HttpError not_ready(const Service& s) {
+  return {503, "not_ready",
+          s.state() == DeviceState::Starting ? "the GL context is starting" : "no GL context: " + s.device_error(), "",
+          1};
+}
+
+// Queues `job` and waits for it, cancelling it when the client hangs up. Throws HttpError
+// for a full queue (503), a passed deadline (504) or a cancelled / dropped job.
+void run_job(Service& s, const httplib::Request& req, const std::shared_ptr<Job>& job) {
+  if (!s.device()) throw not_ready(s);
+  const int budget_ms = deadline_ms(s, req);
+  job->deadline = Clock::now() + std::chrono::milliseconds(budget_ms);
+  if (!s.queue.try_submit(job)) {
+    s.metrics.count_rejected("queue_full");
+    throw HttpError{503, "queue_full",
+                    "the render queue is full (" + std::to_string(s.queue.capacity()) + " waiting); retry later", "", 1};
+  }
+  std::optional<ConnectionWatch> watch;  // found lazily: most jobs finish before the first poll
+  while (!job->wait_for(std::chrono::milliseconds(20))) {
+    if (job->cancel.load()) continue;
+    if (!watch) watch.emplace(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
+    if (watch->closed()) job->cancel = true;
+  }
+  if (!job->error) return;
+  try {
+    std::rethrow_exception(job->error);
+  } catch (const gl::DrawCancelled& e) {
+    if (e.deadline()) {
+      s.metrics.count_rejected("deadline");
+      throw HttpError{504, "deadline_exceeded",
+                      "the job passed its deadline of " + std::to_string(budget_ms) +
+                          " ms (X-Deadline-Ms, at most --max-deadline-ms)", ""};
+    }
+    if (job->cancel.load()) {
+      s.metrics.count_rejected("cancelled");
+      throw HttpError{499, "client_closed_request", "the client closed the connection; the job was cancelled", ""};
+    }
+    throw HttpError{503, "shutting_down", "the service is shutting down", "", 1};
+  }
+}
+
+// image.format from Accept when the body does not name one.
+void apply_accept(json& request, const httplib::Request& req) {
+  if (!request.is_object() || !req.has_header("Accept")) return;
+  auto image = request.find("image");
+  if (image != request.end() && (!image->is_object() || image->contains("format"))) return;
+  const std::string accept = lower(req.get_header_value("Accept"));
+  const bool exr = accept.find("image/x-exr") != std::string::npos;
+  const bool png = accept.find("image/png") != std::string::npos;
+  if (exr && !png) request["image"]["format"] = "exr";
+}
+
+std::string etag_for(const Service& s, const json& canonical) {
+  // FNV-1a over what determines the bytes: the canonical request and who renders it.
+  std::string key = std::string(TPPS_VERSION) + "\n" + (s.device() ? s.device()->renderer() : "") + "\n" +
+                    canonical.dump();  // nlohmann objects are std::map: keys sorted
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "\"%016llx\"", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+bool matches_if_none_match(const httplib::Request& req, const std::string& etag) {
+  if (!req.has_header("If-None-Match")) return false;
+  const std::string value = req.get_header_value("If-None-Match");
+  return value.find(etag) != std::string::npos || value == "*";
+}
+
+std::string ms(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+}  // namespace
+
+namespace handlers {
+
+void render(Service& s, const httplib::Request& req, httplib::Response& res) {
+  require_json(req);
+  json request = parse_body(req);
+  apply_accept(request, req);
+  auto scene = std::make_shared<Scene>(parse_scene(request));
+  const long long pixels = static_cast<long long>(scene->image.width) * scene->image.height;
+  if (pixels > s.options.max_pixels)
+    throw HttpError{422, "image_too_large",
+                    std::to_string(scene->image.width) + "x" + std::to_string(scene->image.height) + " = " +
+                        std::to_string(pixels) + " pixels exceeds this server's limit of " +
+                        std::to_string(s.options.max_pixels) + " (--max-pixels)",
+                    "image"};
+  if (!s.device()) throw not_ready(s);
+  const std::string etag = etag_for(s, request);
+  res.set_header("ETag", etag);
+  if (matches_if_none_match(req, etag)) {
+    res.status = 304;
+    return;
+  }
+  auto out = std::make_shared<RenderOutput>();
+  auto job = std::make_shared<Job>();
+  job->work = [scene, out](RenderDevice& device, const gl::StopToken& stop) { *out = render_scene(device, *scene, stop); };
+  run_job(s, req, job);
+
+  const DrawStats& st = out->stats;
+  StageTimes t{job->queue_wait_ms() / 1e3, st.compile_ms / 1e3, st.render_ms / 1e3, st.readback_ms / 1e3,
+               out->encode_ms / 1e3};
+  s.metrics.count_render("render", t, st.cache_hit);
+  res.set_header("X-Queue-Ms", ms(job->queue_wait_ms()));
+  res.set_header("X-Compile-Ms", ms(st.compile_ms));
+  res.set_header("X-Render-Ms", ms(st.render_ms));
+  res.set_header("X-Readback-Ms", ms(st.readback_ms));
+  res.set_header("X-Encode-Ms", ms(out->encode_ms));
+  res.set_header("X-Renderer", st.renderer);
+  res.set_header("X-Backend", st.backend);
+  res.set_header("X-Method", to_string(out->method));
+  res.set_header("X-Program-Cache", st.cache_hit ? "hit" : "miss");
+  res.set_content(reinterpret_cast<const char*>(out->bytes.data()), out->bytes.size(), out->content_type.c_str());
+}
+
+void intersect(Service& s, const httplib::Request& req, httplib::Response& res) {
+  require_json(req);
+  auto request = std::make_shared<IntersectRequest>(parse_intersect_request(parse_body(req)));
+  if (static_cast<long long>(request->segments.size()) > s.options.max_pixels)
+    throw HttpError{422, "too_many_segments",
+                    std::to_string(request->segments.size()) + " segments exceed this server's limit of " +
+                        std::to_string(s.options.max_pixels) + " (--max-pixels)",
+                    "segments"};
+  auto answer = std::make_shared<json>();
+  auto job = std::make_shared<Job>();
+  auto work_ms = std::make_shared<double>(0.0);
+  job->work = [request, answer, work_ms](RenderDevice& device, const gl::StopToken& stop) {
+    const auto start = Clock::now();
+    *answer = intersect_segments(device, *request, stop);
+    *work_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  };
+  run_job(s, req, job);
+  s.metrics.count_render("intersect", {job->queue_wait_ms() / 1e3, 0, *work_ms / 1e3, 0, 0}, std::nullopt);
+  res.set_header("X-Queue-Ms", ms(job->queue_wait_ms()));
+  res.set_header("X-Render-Ms", ms(*work_ms));
+  res.set_header("X-Renderer", answer->value("renderer", ""));
+  res.set_content(answer->dump(), "application/json");
+}
+
+}  // namespace handlers
+}  // namespace tpps::server

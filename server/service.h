@@ -1,0 +1,69 @@
+#pragma once
+// Service: the state every route reads — options, metrics, the render queue and the
+// RenderDevice (created in the background so /healthz can answer 503 while it starts).
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <mutex>
+#include <ostream>
+#include <string>
+
+#include "renderer/gl/platform.h"
+#include "renderer/render_device.h"
+#include "server/metrics.h"
+#include "server/render_queue.h"
+
+namespace tpps::server {
+
+/// What `tpps serve` flags configure.
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;                   // 0: an ephemeral port (HttpServer::bind returns it)
+  std::size_t queue = 8;             // jobs that may wait for the render thread
+  int deadline_ms = 10000;           // per job unless the request asks (X-Deadline-Ms)
+  int max_deadline_ms = 60000;       // the most a request may ask for
+  std::size_t max_body = 1u << 20;   // bytes; larger bodies get 413
+  long long max_pixels = 1LL << 22;  // width*height; larger images get 422
+  int threads = 32;                  // HTTP worker threads (connections served at once)
+  gl::PlatformOptions platform;
+  std::ostream* log = nullptr;       // one JSON line per request; nullptr: no log
+};
+
+/// An answer that is not a 2xx, thrown by handlers and turned into the error JSON.
+struct HttpError {
+  int status;
+  std::string code, message, path;
+  int retry_after_s = 0;  // > 0: a Retry-After header
+};
+
+/// Where the GL context stands.
+enum class DeviceState { Starting, Ready, Broken };
+
+class Service {
+ public:
+  explicit Service(ServerOptions options);
+  ~Service();
+
+  /// Creates the RenderDevice and starts the queue worker (blocking; run it off the
+  /// accept thread). On failure the state becomes Broken with the reason kept.
+  void start_device();
+  /// Drains the queue and destroys the device.
+  void stop_device();
+
+  DeviceState state() const { return state_.load(); }
+  std::string device_error() const;
+  /// Non-null once state() == Ready.
+  RenderDevice* device() const { return state() == DeviceState::Ready ? device_.get() : nullptr; }
+
+  const ServerOptions options;
+  Metrics metrics;
+  RenderQueue queue;
+
+ private:
+  std::atomic<DeviceState> state_{DeviceState::Starting};
+  mutable std::mutex mutex_;
+  std::string error_;
+  std::unique_ptr<RenderDevice> device_;
+};
+
+}  // namespace tpps::server

@@ -1,0 +1,59 @@
+// tpps fragment program, shared by "newton" and "march": Newton on one face system with the
+// analytic Jacobian (solid_eval), converging on the step or the residual.
+
+const float kBand = 1e-5;      // accept face parameters in [-kBand, 1 + kBand] (watertight edges)
+const float kBandT = 1e-6;     // and t in [-kBandT, 1 + kBandT]
+const float kStepTol = 4e-7;   // converged when the step is below this (parameters ~ 1)
+
+// Newton on F(x, y, t) = M(face; x, y) - (P + t D) from `seed`; true with the root in `root`
+// (and dM/dx × dM/dy there in `normal`) when it converged; the root may lie outside [0, 1].
+bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, out vec3 root,
+                 out vec3 normal, inout int iterations) {
+  vec3 s = seed;
+  root = s;
+  normal = vec3(0.0);
+  float residual_tol = 6e-8 * (length(P) + length(P + D));
+  for (int i = 0; i < u_max_iterations; ++i) {
+    mat3 dM;
+    vec3 F = solid_eval(solid, face_uvw(face, s.xy), dM) - (P + s.z * D);
+    vec3 a, b;
+    face_columns(dM, face, a, b);
+    if (i > 0 && length(F) <= residual_tol) {  // converged on the residual
+      root = s;
+      normal = cross(a, b);
+      return true;
+    }
+    mat3 J = mat3(a, b, -D);
+    float det = determinant(J);
+    if (!(abs(det) > 1e-12 * length(a) * length(b) * length(D))) return false;  // singular face
+    vec3 step = inverse(J) * F;
+    s -= step;
+    iterations += 1;
+    if (any(isnan(s)) || any(isinf(s))) return false;
+    if (length(step) < kStepTol) {  // converged on the step
+      root = s;
+      normal = cross(a, b);
+      return true;
+    }
+    // A planar face has one root: once the iterate settles far outside the face, stop.
+    if (!curved && i > 0 && any(greaterThan(abs(s - 0.5), vec3(2.0)))) return false;
+    if (any(greaterThan(abs(s), vec3(1e4)))) return false;  // diverging
+  }
+  return false;
+}
+
+bool in_band(vec3 s) {
+  return all(greaterThanEqual(s.xy, vec2(-kBand))) && all(lessThanEqual(s.xy, vec2(1.0 + kBand))) &&
+         s.z >= -kBandT && s.z <= 1.0 + kBandT;
+}
+
+// Seeds for the face systems: one for faceted solids (each planar face has one root), five
+// spread over the face and the bounds span for curved ones (several roots per face).
+vec3 face_seed(int k, vec2 span) {
+  float mid = 0.5 * (span.x + span.y);
+  if (k == 0) return vec3(0.5, 0.5, mid);
+  if (k == 1) return vec3(0.5, 0.5, span.x);
+  if (k == 2) return vec3(0.5, 0.5, span.y);
+  if (k == 3) return vec3(0.15, 0.15, mid);
+  return vec3(0.85, 0.85, mid);
+}

@@ -1,0 +1,27 @@
+# HTTP service tests: the real server in-process on an ephemeral port (GoogleTest +
+# httplib::Client), and the viewer page in headless Chromium (Python, stdlib only).
+include(GoogleTest)
+file(GLOB TPPS_SERVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(tpps_server_tests ${TPPS_SERVER_TEST_SOURCES})
+target_link_libraries(tpps_server_tests PRIVATE tpps_server GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO)
+target_compile_definitions(tpps_server_tests PRIVATE TPPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tpps_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# `tpps serve` as a process: SIGTERM drains and exits 0; the viewer page in Chromium.
+find_program(TPPS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT TPPS_PYTHON3)
+  find_program(TPPS_PYTHON3 python3)
+endif()
+find_program(TPPS_CHROMIUM NAMES chromium chromium-browser)
+if(TPPS_PYTHON3)
+  add_test(NAME server.serve_process
+           COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/serve_process_test.py $<TARGET_FILE:tpps>)
+  set_tests_properties(server.serve_process PROPERTIES TIMEOUT 120)
+  if(TPPS_CHROMIUM)
+    add_test(NAME server.viewer_page
+             COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.py $<TARGET_FILE:tpps> ${TPPS_CHROMIUM})
+    set_tests_properties(server.viewer_page PROPERTIES TIMEOUT 180)
+  else()
+    message(STATUS "chromium not found: the viewer page test is not registered (scripts/install-deps.sh installs it)")
+  endif()
+endif()

@@ -1,0 +1,177 @@
+// The bad-input matrix, the bounded queue under concurrency, deadlines, cancellation and
+// graceful stop.
+#include <atomic>
+#include <thread>
+
+#include "renderer/methods.h"
+#include "server_fixture.h"
+
+namespace tpps::server::test {
+
+namespace {
+const std::string kSolid = R"({"preset":"tetrahedron","points":{"A":[0,0,0],"B":[3,5,0],"C":[8,3,0],"D":[4,2,7]}})";
+const std::string kUnit = R"("points":{"A":[0,0,0],"B":[1,0,0],"C":[0,1,0],"D":[0,0,1]})";
+
+struct BadInput {
+  const char* name;
+  std::string body;
+  int status;
+  const char* code;
+  const char* path;  // the field the error must name
+  const char* content_type = "application/json";
+};
+
+std::string unavailable_method() {
+  for (const MethodInfo& m : methods())
+    if (!m.available) return m.name;
+  return "";
+}
+}  // namespace
+
+TEST_F(ServerTest, BadInputMatrix) {
+  std::vector<BadInput> cases = {
+      {"malformed JSON", R"({"solids": [)", 400, "invalid_json", ""},
+      {"not an object", "[1, 2]", 400, "invalid_scene", ""},
+      {"wrong type", R"({"solids": 3})", 400, "invalid_scene", "solids"},
+      {"missing field", R"({"camera": {}})", 400, "invalid_scene", "solids"},
+      {"missing point", R"({"solids":[{"preset":"tetrahedron","points":{"A":[0,0,0],"B":[3,5,0],"C":[8,3,0]}}]})", 400,
+       "invalid_scene", "solids[0].points.D"},
+      {"unknown field", R"({"solids":[)" + kSolid + R"(],"camra":{}})", 400, "invalid_scene", "camra"},
+      {"point of wrong type", R"({"solids":[{"preset":"tetrahedron","points":{"A":[0,0,0],"B":[3,5,0],"C":[8,3,0],"D":"x"}}]})",
+       400, "invalid_scene", "solids[0].points.D"},
+      {"NaN", R"({"solids":[)" + kSolid + R"(],"image":{"width":NaN}})", 400, "invalid_json", ""},
+      {"huge number", R"({"solids":[{"preset":"tetrahedron","points":{"A":[0,0,0],"B":[3,5,1e400],"C":[8,3,0],"D":[4,2,7]}}]})",
+       400, "invalid_json", ""},
+      {"degenerate points", R"({"solids":[{"preset":"tetrahedron","points":{"A":[0,0,0],"B":[3,5,0],"C":[8,3,0],"D":[4,2,0]}}]})",
+       400, "invalid_scene", "solids[0].points"},
+      {"weights not summing to 1", R"({"solids":[{)" + kUnit + R"(,"weights":{"A":"u","B":"v","C":"w","D":"u"}}]})", 400,
+       "invalid_scene", "solids[0].weights"},
+      {"bad expression", R"({"solids":[{)" + kUnit + R"(,"weights":{"A":"u*","B":"v","C":"w"}}]})", 400,
+       "invalid_expression", "solids[0].weights.A"},
+      {"image beyond the schema", R"({"solids":[)" + kSolid + R"(],"image":{"width":100000}})", 400, "invalid_scene",
+       "image.width"},
+      {"image beyond --max-pixels", R"({"solids":[)" + kSolid + R"(],"image":{"width":2048,"height":2048}})", 422,
+       "image_too_large", "image"},
+      {"oversize body", R"({"solids":[)" + kSolid + R"(],"pad":")" + std::string(70 * 1024, 'x') + "\"}", 413,
+       "payload_too_large", ""},
+      {"wrong content type", R"({"solids":[)" + kSolid + "]}", 415, "unsupported_media_type", "Content-Type",
+       "text/plain"},
+  };
+  if (std::string m = unavailable_method(); !m.empty())
+    cases.push_back({"method not built", R"({"solids":[)" + kSolid + R"(],"method":")" + m + "\"}", 422,
+                     "not_renderable", "method"});
+  for (const BadInput& c : cases) {
+    SCOPED_TRACE(c.name);
+    auto r = post("/v1/render", c.body, {}, c.content_type);
+    ASSERT_TRUE(r) << httplib::to_string(r.error());
+    EXPECT_EQ(r->status, c.status) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    json e = error_of(r);
+    ASSERT_TRUE(e.is_object()) << r->body;
+    EXPECT_EQ(e["code"], c.code) << r->body;
+    EXPECT_EQ(e["path"], c.path) << r->body;
+    EXPECT_FALSE(e["message"].get<std::string>().empty());
+  }
+  // The intersect endpoint shares the schema and the error form.
+  auto r = post("/v1/intersect", R"({"solid":)" + kSolid + R"(,"segments":[[[0,0],[1,1,1]]]})");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(error_of(r)["path"].get<std::string>().rfind("segments[0]", 0), 0u) << r->body;
+  // A bad deadline header names the header.
+  r = post("/v1/render", small_scene(16, 16).dump(), {{"X-Deadline-Ms", "soon"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(error_of(r)["path"], "X-Deadline-Ms");
+  // Unknown endpoints and wrong methods answer JSON too.
+  r = get("/v2/render");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_EQ(error_of(r)["code"], "not_found");
+  r = get("/v1/render");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 405);
+  EXPECT_EQ(r->get_header_value("Allow"), "POST");
+  // None of it hurt the service.
+  EXPECT_EQ(get("/healthz")->status, 200);
+  EXPECT_EQ(post("/v1/render", small_scene(16, 16).dump())->status, 200);
+}
+
+TEST_F(ServerTest, ConcurrentRequestsGetAnImageOr503) {
+  // References rendered one at a time; every concurrent 200 must equal its reference byte
+  // for byte (no mixed-up or partial images).
+  constexpr int kScenes = 3, kClients = 12;
+  std::vector<std::string> bodies, reference;
+  for (int i = 0; i < kScenes; ++i) {
+    bodies.push_back(small_scene(160, 120, 1.0 + 0.7 * i).dump());
+    auto r = post("/v1/render", bodies.back());
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200);
+    reference.push_back(r->body);
+  }
+  std::atomic<int> ok{0}, busy{0}, bad{0};
+  std::atomic<bool> go{false};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kClients; ++i) {
+    threads.emplace_back([&, i] {
+      while (!go) std::this_thread::yield();
+      auto r = post("/v1/render", bodies[i % kScenes]);
+      if (r && r->status == 200 && r->body == reference[i % kScenes]) ++ok;
+      else if (r && r->status == 503 && r->has_header("Retry-After") && error_of(r)["code"] == "queue_full") ++busy;
+      else ++bad;
+    });
+  }
+  go = true;
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_EQ(ok + busy, kClients);
+  EXPECT_GE(ok.load(), 1);
+  EXPECT_GE(busy.load(), 1) << "12 simultaneous clients should overflow a queue of 2";
+  auto h = get("/healthz");
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->status, 200);
+  EXPECT_EQ(post("/v1/render", bodies[0])->body, reference[0]);
+}
+
+TEST_F(ServerTest, DeadlineGives504AndTheNextRequestIsServed) {
+  auto slow = post("/v1/render", small_scene(1024, 1024).dump(), {{"X-Deadline-Ms", "1"}});
+  ASSERT_TRUE(slow);
+  EXPECT_EQ(slow->status, 504) << slow->body.substr(0, 200);
+  EXPECT_EQ(error_of(slow)["code"], "deadline_exceeded");
+  auto next = post("/v1/render", small_scene(32, 32).dump());
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->status, 200);
+  EXPECT_EQ(decode(next->body, "x.png").width, 32);
+  EXPECT_NE(get("/metrics")->body.find("tpps_jobs_rejected_total{reason=\"deadline\"} 1"), std::string::npos);
+}
+
+TEST_F(ServerTest, ClientDisconnectCancelsItsJob) {
+  {
+    auto c = client(/*read_timeout_ms=*/150);  // gives up early and closes the connection
+    auto r = c->Post("/v1/render", small_scene(2048, 512).dump(), "application/json");
+    EXPECT_FALSE(r);
+  }
+  std::string metrics;
+  for (int i = 0; i < 200; ++i) {
+    metrics = get("/metrics")->body;
+    if (metrics.find("tpps_jobs_rejected_total{reason=\"cancelled\"} 1") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_NE(metrics.find("tpps_jobs_rejected_total{reason=\"cancelled\"} 1"), std::string::npos) << metrics;
+  EXPECT_EQ(post("/v1/render", small_scene(16, 16).dump())->status, 200);
+}
+
+TEST_F(ServerTest, StopFinishesInFlightWork) {
+  std::atomic<int> status{0};
+  std::thread t([&] {
+    auto r = post("/v1/render", small_scene(512, 256).dump());
+    status = r ? r->status : -1;
+  });
+  for (int i = 0; i < 400 && server_->service().metrics.renders_in_flight == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  server_->stop();
+  t.join();
+  EXPECT_EQ(status.load(), 200);
+  EXPECT_FALSE(get("/healthz")) << "no longer accepting";
+}
+
+}  // namespace tpps::server::test

@@ -1,0 +1,239 @@
+#!/usr/bin/env python3
+"""The viewer page in headless Chromium, driven over the Chrome DevTools Protocol (a
+minimal WebSocket client from the standard library, so no extra packages): load the page,
+wait for the first image, drag to orbit, check that low-resolution previews and then a new
+full-resolution image arrived and that it differs; paste invalid scenes and check the API's
+error (code and JSON path) is shown.   usage: viewer_page_test.py TPPS_BINARY CHROMIUM"""
+import base64
+import json
+import os
+import shutil
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+
+from tpps_serve import start_serve, http_get, fail, read_log
+
+
+class WebSocket:
+    """Just enough RFC 6455 for CDP: text frames, client-side masking, no extensions."""
+
+    def __init__(self, url):
+        assert url.startswith("ws://")
+        hostport, path = url[5:].split("/", 1)
+        host, port = hostport.split(":")
+        self.sock = socket.create_connection((host, int(port)), timeout=30)
+        key = base64.b64encode(os.urandom(16)).decode()
+        self.sock.sendall((f"GET /{path} HTTP/1.1\r\nHost: {hostport}\r\nUpgrade: websocket\r\n"
+                           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n").encode())
+        head = b""
+        while b"\r\n\r\n" not in head:
+            chunk = self.sock.recv(4096)
+            if not chunk:
+                raise ConnectionError("websocket handshake: connection closed")
+            head += chunk
+        if b" 101 " not in head.split(b"\r\n", 1)[0]:
+            raise ConnectionError("websocket handshake refused: " + head.decode(errors="replace"))
+        self.buffer = head.split(b"\r\n\r\n", 1)[1]
+
+    def _read(self, n):
+        while len(self.buffer) < n:
+            chunk = self.sock.recv(65536)
+            if not chunk:
+                raise ConnectionError("websocket closed")
+            self.buffer += chunk
+        out, self.buffer = self.buffer[:n], self.buffer[n:]
+        return out
+
+    def send(self, text):
+        data = text.encode()
+        header = bytes([0x81])
+        n = len(data)
+        if n < 126:
+            header += bytes([0x80 | n])
+        elif n < 65536:
+            header += bytes([0x80 | 126]) + struct.pack(">H", n)
+        else:
+            header += bytes([0x80 | 127]) + struct.pack(">Q", n)
+        mask = os.urandom(4)
+        self.sock.sendall(header + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(data)))
+
+    def recv(self):
+        message = b""
+        while True:
+            b0, b1 = self._read(2)
+            n = b1 & 0x7F
+            if n == 126:
+                n = struct.unpack(">H", self._read(2))[0]
+            elif n == 127:
+                n = struct.unpack(">Q", self._read(8))[0]
+            payload = self._read(n)
+            opcode = b0 & 0x0F
+            if opcode == 0x8:
+                raise ConnectionError("websocket closed by peer")
+            if opcode in (0x9, 0xA):
+                continue  # ping/pong: CDP does not need them answered here
+            message += payload
+            if b0 & 0x80:
+                return message.decode()
+
+
+class Cdp:
+    def __init__(self, ws_url):
+        self.ws = WebSocket(ws_url)
+        self.next_id = 0
+
+    def call(self, method, **params):
+        self.next_id += 1
+        self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
+        while True:
+            msg = json.loads(self.ws.recv())
+            if msg.get("id") == self.next_id:
+                if "error" in msg:
+                    raise RuntimeError(f"{method}: {msg['error']}")
+                return msg["result"]
+
+    def eval(self, expression):
+        r = self.call("Runtime.evaluate", expression=expression, returnByValue=True, awaitPromise=True)
+        if "exceptionDetails" in r:
+            raise RuntimeError(f"JS error in {expression!r}: {r['exceptionDetails']}")
+        return r["result"].get("value")
+
+    def wait_for(self, expression, what, timeout=60):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if self.eval(expression):
+                return
+            time.sleep(0.05)
+        fail(f"timed out waiting for {what} ({expression})")
+
+
+SNAPSHOT = """(() => { const img = document.getElementById('view');
+  const c = document.createElement('canvas'); c.width = img.naturalWidth; c.height = img.naturalHeight;
+  c.getContext('2d').drawImage(img, 0, 0); return c.toDataURL('image/png'); })()"""
+
+
+def start_chromium(chromium, url, profile):
+    args = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+            "--disable-component-update", "--no-first-run", "--disable-sync", "--no-proxy-server",
+            "--disable-dev-shm-usage", f"--user-data-dir={profile}", "--remote-debugging-port=0",
+            "--window-size=1280,900", url]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    port_file = os.path.join(profile, "DevToolsActivePort")
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        if os.path.exists(port_file):
+            lines = open(port_file).read().split()
+            if lines:
+                return proc, int(lines[0])
+        if proc.poll() is not None:
+            fail(f"chromium exited with {proc.returncode}")
+        time.sleep(0.1)
+    proc.kill()
+    fail("chromium did not open its DevTools port")
+
+
+def page_ws_url(dev_port, page_url):
+    deadline = time.time() + 30
+    while time.time() < deadline:
+        _, body, _ = http_get(dev_port, "/json/list")
+        for target in json.loads(body):
+            if target.get("type") == "page" and target.get("url", "").startswith(page_url):
+                return target["webSocketDebuggerUrl"]
+        time.sleep(0.1)
+    fail("no DevTools target for the viewer page")
+
+
+def drag(cdp, steps=8, dx=18, dy=6):
+    rect = cdp.eval("(() => { const r = document.getElementById('frame').getBoundingClientRect();"
+                    " return [r.left + r.width / 2, r.top + r.height / 2]; })()")
+    x, y = rect
+    cdp.call("Input.dispatchMouseEvent", type="mouseMoved", x=x, y=y)
+    cdp.call("Input.dispatchMouseEvent", type="mousePressed", x=x, y=y, button="left", buttons=1, clickCount=1)
+    for i in range(1, steps + 1):
+        cdp.call("Input.dispatchMouseEvent", type="mouseMoved", x=x + i * dx, y=y + i * dy, button="left", buttons=1)
+        time.sleep(0.12)
+    cdp.call("Input.dispatchMouseEvent", type="mouseReleased", x=x + steps * dx, y=y + steps * dy, button="left",
+             buttons=0, clickCount=1)
+
+
+def paste(cdp, text):
+    cdp.eval(f"""(() => {{ const t = document.getElementById('scene'); t.value = {json.dumps(text)};
+        t.dispatchEvent(new Event('input', {{bubbles: true}})); return true; }})()""")
+
+
+def main():
+    tpps, chromium = sys.argv[1], sys.argv[2]
+    serve, port = start_serve(tpps)
+    profile = tempfile.mkdtemp(prefix="tpps-chromium-")
+    browser = None
+    try:
+        page_url = f"http://127.0.0.1:{port}/"
+        browser, dev_port = start_chromium(chromium, page_url, profile)
+        cdp = Cdp(page_ws_url(dev_port, page_url))
+        cdp.wait_for("window.tppsViewer && window.tppsViewer.renders >= 1", "the first image", timeout=90)
+        if cdp.eval("window.tppsViewer.lastError") is not None:
+            fail(f"error on load: {cdp.eval('window.tppsViewer.lastError')}")
+        before = cdp.eval(SNAPSHOT)
+        first_width = cdp.eval("document.getElementById('view').naturalWidth")
+        renders = cdp.eval("window.tppsViewer.renders")
+        theta0 = cdp.eval("window.tppsViewer.view.theta")
+
+        drag(cdp)
+        cdp.wait_for(f"window.tppsViewer.renders > {renders} && !window.tppsViewer.history.at(-1).lowRes"
+                     f" && window.tppsViewer.history.length > {renders + 1}", "the full-resolution image after the drag")
+        history = cdp.eval("window.tppsViewer.history")
+        after = cdp.eval(SNAPSHOT)
+        theta1 = cdp.eval("window.tppsViewer.view.theta")
+        if abs(theta1 - theta0) < 0.1:
+            fail(f"the drag did not orbit: theta {theta0} -> {theta1}")
+        if not any(h["lowRes"] and h["width"] < first_width for h in history[renders:]):
+            fail(f"no low-resolution preview while dragging: {history}")
+        if history[-1]["width"] != first_width or cdp.eval("document.getElementById('view').naturalWidth") != first_width:
+            fail(f"the image after release is not full resolution: {history[-1]}")
+        if after == before:
+            fail("the image after the drag equals the one before")
+        stats = cdp.eval("document.getElementById('stats').textContent")
+        if "render" not in stats or "ms" not in stats:
+            fail(f"render time not shown: {stats!r}")
+
+        # A schema error: the message and the JSON path are shown.
+        errors = cdp.eval("window.tppsViewer.errors")
+        paste(cdp, json.dumps({"solids": [{"preset": "tetrahedron", "points": {
+            "A": [0, 0, 0], "B": [3, 5, 0], "C": [8, 3, 0], "D": [4, 2, 0]}}]}))
+        cdp.wait_for(f"window.tppsViewer.errors > {errors}", "the error of a degenerate scene")
+        shown = cdp.eval("(() => { const e = document.getElementById('error'); return e.hidden ? '' : e.textContent; })()")
+        if "invalid_scene" not in shown or "solids[0].points" not in shown:
+            fail(f"the API error is not shown: {shown!r}")
+        # Malformed JSON goes to the server too, and its error is shown.
+        errors = cdp.eval("window.tppsViewer.errors")
+        paste(cdp, '{"solids": [')
+        cdp.wait_for(f"window.tppsViewer.errors > {errors}", "the error of malformed JSON")
+        shown = cdp.eval("document.getElementById('error').textContent")
+        if "invalid_json" not in shown:
+            fail(f"the JSON error is not shown: {shown!r}")
+        print(f"ok: {len(history)} images ({sum(h['lowRes'] for h in history)} previews), errors shown: {shown[:60]!r}")
+    finally:
+        if browser:
+            browser.terminate()
+            try:
+                browser.wait(10)
+            except subprocess.TimeoutExpired:
+                browser.kill()
+        serve.send_signal(signal.SIGTERM)
+        try:
+            code = serve.wait(30)
+        except subprocess.TimeoutExpired:
+            serve.kill()
+            code = "timeout"
+        shutil.rmtree(profile, ignore_errors=True)
+    if code != 0:
+        fail(f"tpps serve exited {code}\n{read_log(serve)}")
+
+
+if __name__ == "__main__":
+    main()
