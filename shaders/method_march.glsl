@@ -37,6 +37,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   float rt[kMaxRoots];
   int rface[kMaxRoots];
   vec3 ruvw[kMaxRoots];
+  int rdir[kMaxRoots];  // +1 entering, -1 leaving, 0 undecided (degenerate parametrization)
   int nroots = 0;
   int nseeds = curved ? 5 : 1;
   for (int face = 0; face < 6; ++face) {
@@ -48,19 +49,58 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       bool duplicate = false;
       for (int j = 0; j < nroots; ++j) duplicate = duplicate || abs(rt[j] - r.z) < 1e-6;
       if (duplicate || nroots == kMaxRoots) continue;
+      // Crossing direction: inward is +dM/d(fixed parameter) on its 0 face, - on its 1 face.
+      vec3 uvw = face_uvw(face, r.xy);
+      mat3 dM;
+      solid_eval(solid, uvw, dM);
+      // The face normal, oriented to the side the inward parameter direction points to.
+      vec3 inward = dM[face / 2] * ((face & 1) == 0 ? 1.0 : -1.0);
+      vec3 fa, fb;
+      face_columns(dM, face, fa, fb);
+      vec3 fn = cross(fa, fb);
+      float side = dot(fn, inward);
+      if (side < 0.0) fn = -fn;
+      float along = dot(fn, D);
+      bool decided = abs(side) > 1e-6 * length(fn) * length(inward) && abs(along) > 1e-6 * length(fn) * length(D);
+      int dir = decided ? (along > 0.0 ? 1 : -1) : 0;
       int j = nroots++;
       while (j > 0 && rt[j - 1] > r.z) {
         rt[j] = rt[j - 1];
         rface[j] = rface[j - 1];
         ruvw[j] = ruvw[j - 1];
+        rdir[j] = rdir[j - 1];
         --j;
       }
       rt[j] = r.z;
       rface[j] = face;
-      ruvw[j] = face_uvw(face, r.xy);
+      ruvw[j] = uvw;
+      rdir[j] = dir;
     }
   }
-  // 2. Walk the pieces between consecutive breakpoints (roots and uniform samples).
+  // 2. Fast path: every root's crossing direction is known and they alternate (leave first
+  //    when the segment starts inside): the intervals follow from the roots alone.
+  bool alternating = nroots > 0;
+  for (int j = 0; j < nroots; ++j)
+    alternating = alternating && rdir[j] != 0 && (j == 0 || rdir[j] != rdir[j - 1]);
+  if (alternating) {
+    int j = 0;
+    if (rdir[0] < 0) {  // starts inside: [span.x or 0, first exit]
+      vec3 n;
+      march_face(solid, ruvw[0], D, false, n);
+      hit_add_interval(h, span.x, rt[0], -1, rface[0], ruvw[0], ruvw[0], -normalize(D));
+      j = 1;
+    }
+    for (; j < nroots; j += 2) {
+      vec3 n_in, n_out;
+      march_face(solid, ruvw[j], D, true, n_in);
+      bool closed = j + 1 < nroots;
+      float t_end = closed ? rt[j + 1] : span.y;  // ends inside: up to the bounds' exit
+      hit_add_interval(h, rt[j], t_end, rface[j], closed ? rface[j + 1] : -1, ruvw[j],
+                       closed ? ruvw[j + 1] : ruvw[j], n_in);
+    }
+    return h;
+  }
+  // 3. Otherwise walk the pieces between consecutive breakpoints (roots and uniform samples).
   int steps = max(u_march_steps, 1);
   float dt = (span.y - span.x) / float(steps);
   int next_root = 0;
