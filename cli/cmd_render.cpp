@@ -4,6 +4,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "renderer/error.h"
+#include "renderer/methods.h"
 #include "renderer/render_api.h"
 #include "renderer/scene_json.h"
 
@@ -58,7 +59,8 @@ static void register_render(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", args->output, "output file; .png (8-bit RGBA) or .exr (float channels)")->required();
   cmd->add_option("--width", args->width, "image width in pixels (overrides image.width)")->check(CLI::Range(1, 8192));
   cmd->add_option("--height", args->height, "image height in pixels (overrides image.height)")->check(CLI::Range(1, 8192));
-  cmd->add_option("--method", args->method, "intersection method (overrides \"method\"): newton-fd");
+  cmd->add_option("--method", args->method, "intersection method (overrides \"method\"): " + available_method_names() +
+                                             " (api.md, Methods)");
   add_backend_option(*cmd, args->backend);
   cmd->add_flag("--stats", args->stats, "print timings as one JSON object on stderr");
   cmd->callback([args, &exit_code] { exit_code = guarded("render", [&] { return run_render(*args); }); });

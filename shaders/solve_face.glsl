@@ -12,7 +12,7 @@ bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, ou
   vec3 s = seed;
   root = s;
   normal = vec3(0.0);
-  float residual_tol = 6e-8 * (length(P) + length(P + D));
+  float residual_tol = 2e-7 * (length(P) + length(P + D));
   for (int i = 0; i < u_max_iterations; ++i) {
     mat3 dM;
     vec3 F = solid_eval(solid, face_uvw(face, s.xy), dM) - (P + s.z * D);
@@ -36,7 +36,7 @@ bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, ou
       return true;
     }
     // A planar face has one root: once the iterate settles far outside the face, stop.
-    if (!curved && i > 0 && any(greaterThan(abs(s - 0.5), vec3(2.0)))) return false;
+    if (!curved && any(greaterThan(abs(s - 0.5), vec3(2.0)))) return false;
     if (any(greaterThan(abs(s), vec3(1e4)))) return false;  // diverging
   }
   return false;

@@ -14,7 +14,10 @@ bool invert_point(int solid, vec3 X, inout vec3 p, inout int iterations) {
     p -= step;
     iterations += 1;
     if (any(isnan(p)) || any(greaterThan(abs(p), vec3(8.0)))) return false;
-    if (length(step) < 1e-6) return true;
+    if (length(step) < 1e-6) {  // a stalled step is not a root: check the residual too
+      mat3 unused;
+      return length(solid_eval(solid, p, unused) - X) <= 1e-5 * (length(X) + length(dM[0]) + length(dM[1]) + length(dM[2]));
+    }
   }
   return false;
 }
