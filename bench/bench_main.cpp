@@ -78,9 +78,18 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "timed renders per row (median reported)")->check(CLI::Range(1, 50));
   app.add_option("-o,--output", output, "JSON rows");
   app.add_option("--examples", examples, "directory with the scene files");
+  std::vector<std::string> only_methods, only_scenes;
+  bool no_accuracy = false;
+  app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march)");
+  app.add_option("--scene", only_scenes, "only these scenes (repeatable; tetrahedron, prism, cylinder-sector)");
+  app.add_flag("--no-accuracy", no_accuracy, "skip the oracle comparison (timing experiments)");
   CLI11_PARSE(app, argc, argv);
 
-  const std::vector<std::string> scenes = {"tetrahedron", "prism", "cylinder-sector"};
+  std::vector<std::string> scenes = {"tetrahedron", "prism", "cylinder-sector"};
+  if (!only_scenes.empty()) scenes = only_scenes;
+  auto wanted = [&](const Config& c) {
+    return only_methods.empty() || std::find(only_methods.begin(), only_methods.end(), c.method) != only_methods.end();
+  };
   std::vector<std::pair<int, int>> sizes = {{640, 480}};
   if (!quick) sizes.push_back({1920, 1080});
 
@@ -96,9 +105,10 @@ int main(int argc, char** argv) {
     json base = json::parse(in);
     const bool faceted = tpps::analyze_faces(tpps::parse_scene(base).solids[0]).convex_faceted;
     for (const Config& c : configs(faceted, quick)) {
+      if (!wanted(c)) continue;
       // Accuracy once per configuration, at a fixed resolution, against the oracle.
       json accuracy = nullptr;
-      if (faceted && c.method != "null") {
+      if (faceted && c.method != "null" && !no_accuracy) {
         tpps::Scene s = tpps::parse_scene(scene_with(base, c, accuracy_w, accuracy_h));
         tpps::AccuracyOptions opt;
         opt.method = s.method;

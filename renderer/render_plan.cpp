@@ -51,8 +51,9 @@ struct Program {
 };
 
 Program build_program(const std::vector<Solid>& solids, Method method, const std::string& solids_path,
-                      bool single) {
+                      bool single, ShaderFeatures variant) {
   Program prog;
+  prog.features = std::move(variant);
   ShaderFeatures& f = prog.features;
   const bool fd = method == Method::NewtonFd;
   f.derivatives = !fd;
@@ -130,15 +131,20 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
 RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   RenderPlan plan;
   const Method method = resolve_method(scene.method, scene.solids);
-  Program prog = build_program(scene.solids, method, "solids", false);
+  const ResolvedCamera cam = resolve_camera(scene);
+  ShaderFeatures variant;
+  variant.orthographic = cam.projection == Projection::Orthographic;
+  variant.samples_per_axis = static_cast<int>(std::lround(std::sqrt(double(scene.image.samples))));
+  variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
+  variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit)) != 0;
+  variant.write_intervals = (outputs & kOutIntervals) != 0;
+  Program prog = build_program(scene.solids, method, "solids", false, variant);
   set_program(plan, scene.solids, method, prog);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
   plan.outputs = outputs;
   plan.flip_rows = true;
-  const ResolvedCamera cam = resolve_camera(scene);
   auto& u = plan.uniforms;
-  u.push_back(ints("u_mode", 1, {0}));
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
   u.push_back(floats("u_eye", 3, vec3f(cam.eye - prog.origin)));
   u.push_back(floats("u_forward", 3, vec3f(cam.forward)));
@@ -146,10 +152,6 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   u.push_back(floats("u_up", 3, vec3f(cam.up)));
   u.push_back(floats("u_extent", 2, {static_cast<float>(cam.extent_x), static_cast<float>(cam.extent_y)}));
   u.push_back(floats("u_far", 1, {static_cast<float>(cam.far)}));
-  u.push_back(ints("u_orthographic", 1, {cam.projection == Projection::Orthographic ? 1 : 0}));
-  u.push_back(ints("u_want_normal", 1, {1}));
-  u.push_back(ints("u_want_params", 1, {(outputs & (kOutEntry | kOutExit)) ? 1 : 0}));
-  u.push_back(ints("u_samples", 1, {scene.image.samples}));
   const glm::dvec4& bg = scene.image.background;
   u.push_back(floats("u_background", 4, {float(bg.r), float(bg.g), float(bg.b), float(bg.a)}));
   // Default light: from the upper left, behind the eye.
@@ -164,7 +166,10 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
   RenderPlan plan;
   const std::vector<Solid> solids{request.solid};
   const Method method = resolve_method(request.method, solids);
-  Program prog = build_program(solids, method, "solid", true);
+  ShaderFeatures variant;
+  variant.segment_mode = true;
+  variant.want_normal = false;
+  Program prog = build_program(solids, method, "solid", true, variant);
   set_program(plan, solids, method, prog);
   const int n = static_cast<int>(request.segments.size());
   plan.width = std::min(n, 1024);
@@ -179,11 +184,7 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
     std::copy(q.begin(), q.end(), plan.segment_q.begin() + 4 * i);
   }
   auto& u = plan.uniforms;
-  u.push_back(ints("u_mode", 1, {1}));
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
-  u.push_back(ints("u_want_normal", 1, {0}));
-  u.push_back(ints("u_want_params", 1, {1}));
-  u.push_back(ints("u_samples", 1, {1}));
   u.push_back(floats("u_background", 4, {0, 0, 0, 0}));
   u.push_back(floats("u_forward", 3, {0, 0, -1}));
   u.push_back(floats("u_right", 3, {1, 0, 0}));

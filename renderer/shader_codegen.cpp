@@ -52,6 +52,15 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   const std::string ns = std::to_string(solids.size());
   std::string out;
   out += "// tpps fragment program, part 2 of 4: generated from the scene's solids.\n";
+  auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
+  out += "// Program variant (what this draw needs; not numbers, so camera and points stay uniforms).\n";
+  out += "const bool SEGMENT_MODE = " + flag(features.segment_mode) + ";\n";
+  out += "const bool ORTHOGRAPHIC = " + flag(features.orthographic) + ";\n";
+  out += "const int SAMPLES_PER_AXIS = " + std::to_string(features.samples_per_axis) + ";\n";
+  out += "const bool WANT_NORMAL = " + flag(features.want_normal) + ";\n";
+  out += "const bool WANT_PARAMS = " + flag(features.want_params) + ";\n";
+  out += "const bool WRITE_DATA = " + flag(features.write_data) + ";\n";
+  out += "const bool WRITE_INTERVALS = " + flag(features.write_intervals) + ";\n\n";
   out += "const int NUM_SOLIDS = " + ns + ";\n";
   out += "uniform vec3 u_points[" + std::to_string(total_points) + "];  // control points, solid by solid\n";
   out += "uniform vec3 u_colors[" + ns + "];\n";

@@ -12,6 +12,15 @@ namespace tpps {
 /// What a method needs generated beyond M itself: nothing more than the scene and the
 /// method use ("model no more than a scene needs").
 struct ShaderFeatures {
+  // Program variant: constants, so the compiler drops what a draw does not use (llvmpipe
+  // pays for every instruction of a program, taken or not).
+  bool segment_mode = false;  // segments from textures (intersect) instead of camera rays
+  bool orthographic = false;
+  int samples_per_axis = 1;   // n for n x n samples per pixel
+  bool want_normal = true;    // shade with the method's normal
+  bool want_params = true;    // (u, v, w) at entry/exit
+  bool write_data = true;     // depth, normal, entry, exit targets
+  bool write_intervals = true;
   bool derivatives = false;   // solid_eval(): M and dM/du, dM/dv, dM/dw
   bool bounds = false;        // per-solid bounding boxes (solid_span)
   bool planes = false;        // face-plane arrays with per-solid ranges

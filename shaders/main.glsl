@@ -1,4 +1,4 @@
-// tpps fragment program, part 4 of 4: n x n stratified segments per pixel (u_samples),
+// tpps fragment program, part 4 of 4: n x n stratified segments per pixel (SAMPLES_PER_AXIS),
 // nearest hit over all solids, Lambert shading, and every output channel.
 
 float positive_infinity() { return uintBitsToFloat(0x7f800000u); }
@@ -6,7 +6,7 @@ float positive_infinity() { return uintBitsToFloat(0x7f800000u); }
 // The segment through sub-pixel position `sub` (0..1 in both axes, 0.5 = the centre) of this
 // fragment's pixel (api.md "Pixel rays"), or the segment stored at this texel (intersect mode).
 void fragment_segment(vec2 sub, out vec3 P, out vec3 Q) {
-  if (u_mode == 1) {
+  if (SEGMENT_MODE) {
     ivec2 texel = ivec2(gl_FragCoord.xy);
     P = texelFetch(u_seg_p, texel, 0).xyz;
     Q = texelFetch(u_seg_q, texel, 0).xyz;
@@ -16,7 +16,7 @@ void fragment_segment(vec2 sub, out vec3 P, out vec3 Q) {
   vec2 image_xy = vec2(floor(gl_FragCoord.x), float(u_size.y - 1) - floor(gl_FragCoord.y)) + sub;
   float sx = (2.0 * image_xy.x / float(u_size.x) - 1.0) * u_extent.x;
   float sy = (1.0 - 2.0 * image_xy.y / float(u_size.y)) * u_extent.y;
-  if (u_orthographic == 1) {
+  if (ORTHOGRAPHIC) {
     P = u_eye + sx * u_right + sy * u_up;
     Q = P + u_forward * u_far;
   } else {
@@ -43,7 +43,7 @@ Hit trace(vec3 P, vec3 Q, out int solid, inout int iterations) {
 }
 
 void main() {
-  int n = u_mode == 1 ? 1 : int(sqrt(float(u_samples)) + 0.5);
+  const int n = SEGMENT_MODE ? 1 : SAMPLES_PER_AXIS;
   int iterations = 0;
   int covered = 0;
   vec3 shaded_sum = vec3(0.0);
@@ -59,7 +59,7 @@ void main() {
       Hit h = trace(P, Q, solid, iterations);
       if (solid < 0) continue;
       vec3 normal = vec3(0.0);
-      if (u_want_normal == 1) normal = method_normal(solid, P, Q, h, -u_right, -u_up, normalize(u_forward));
+      if (WANT_NORMAL) normal = method_normal(solid, P, Q, h, -u_right, -u_up, normalize(u_forward));
       float lambert = max(dot(normal, -u_light_dir), 0.0);
       shaded_sum += solid_color(solid) * (0.15 + 0.85 * lambert);
       covered += 1;
@@ -73,12 +73,16 @@ void main() {
   }
   if (first_solid < 0) {
     out_color = u_background;
-    out_depth = vec4(positive_infinity(), -1.0, -1.0, -1.0);
-    out_normal = vec4(0.0, 0.0, 0.0, float(iterations));
-    out_entry = vec4(0.0, 0.0, 0.0, -1.0);
-    out_exit = vec4(0.0, 0.0, 0.0, -1.0);
-    out_more0 = vec4(-1.0);
-    out_more1 = vec4(-1.0, -1.0, -1.0, 0.0);
+    if (WRITE_DATA) {
+      out_depth = vec4(positive_infinity(), -1.0, -1.0, -1.0);
+      out_normal = vec4(0.0, 0.0, 0.0, float(iterations));
+      out_entry = vec4(0.0, 0.0, 0.0, -1.0);
+      out_exit = vec4(0.0, 0.0, 0.0, -1.0);
+    }
+    if (WRITE_INTERVALS) {
+      out_more0 = vec4(-1.0);
+      out_more1 = vec4(-1.0, -1.0, -1.0, 0.0);
+    }
     return;
   }
   // Straight (not premultiplied) alpha: coverage over the background.
@@ -86,10 +90,14 @@ void main() {
   float alpha = coverage + (1.0 - coverage) * u_background.a;
   vec3 rgb = (shaded_sum / float(n * n) + (1.0 - coverage) * u_background.a * u_background.rgb) / alpha;
   out_color = vec4(rgb, alpha);
-  out_depth = vec4(first.t_in * first_length, first.t_in, first.t_out, float(first_solid));
-  out_normal = vec4(first_normal, float(iterations));
-  out_entry = vec4(first.uvw_in, float(first.face_in));
-  out_exit = vec4(first.uvw_out, float(first.face_out));
-  out_more0 = first.more[0];
-  out_more1 = vec4(first.more[1].xyz, float(max(first.count, 1)));
+  if (WRITE_DATA) {
+    out_depth = vec4(first.t_in * first_length, first.t_in, first.t_out, float(first_solid));
+    out_normal = vec4(first_normal, float(iterations));
+    out_entry = vec4(first.uvw_in, float(first.face_in));
+    out_exit = vec4(first.uvw_out, float(first.face_out));
+  }
+  if (WRITE_INTERVALS) {
+    out_more0 = first.more[0];
+    out_more1 = vec4(first.more[1].xyz, float(max(first.count, 1)));
+  }
 }

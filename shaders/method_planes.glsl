@@ -57,7 +57,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   h.face_in = f0;
   h.face_out = f1;
   h.normal = f0 >= 0 ? n0 : -normalize(D);  // segment starting inside: no entry face
-  if (u_want_params == 0) return h;  // PNG renders do not read the parameter channels
+  if (!WANT_PARAMS) return h;  // PNG renders do not read the parameter channels
   if (f0 >= 0) h.uvw_in = face_uvw(f0, planes_invert(solid, f0, P + t0 * D, h.iterations));
   if (f1 >= 0) h.uvw_out = face_uvw(f1, planes_invert(solid, f1, P + t1 * D, h.iterations));
   return h;

@@ -1,6 +1,7 @@
 #version 450 core
 // tpps fragment program, part 1 of 4: the interface every method shares.
-// Assembled as prelude + generated solids + one method + main (renderer/shader_codegen.cpp).
+// Assembled as prelude + generated part (program variant constants, solids) + one method
+// (+ its shared files) + main (renderer/shader_codegen.cpp).
 // A method file defines:
 //   Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span)   span: t range inside the
 //       solid's bounds (0..1 where the method has no bounds)
@@ -14,7 +15,6 @@ layout(location = 4) out vec4 out_exit;    // u, v, w at exit; exit face
 layout(location = 5) out vec4 out_more0;   // interval ends: out1, in2, out2, in3 (multi-interval methods)
 layout(location = 6) out vec4 out_more1;   // out3, in4, out4, interval count
 
-uniform int u_mode;            // 0: camera rays; 1: segments read from u_seg_p / u_seg_q
 uniform ivec2 u_size;          // target size in pixels
 uniform vec3 u_eye;            // camera position (perspective) or image-plane centre (ortho)
 uniform vec3 u_forward;        // camera basis: view direction, screen right, screen up
@@ -22,7 +22,6 @@ uniform vec3 u_right;
 uniform vec3 u_up;
 uniform vec2 u_extent;         // half width and half height of the image plane
 uniform float u_far;           // segment length
-uniform int u_orthographic;    // 1: parallel rays along u_forward
 uniform sampler2D u_seg_p;     // intersect mode: P and Q of segment (x, y)
 uniform sampler2D u_seg_q;
 uniform vec4 u_background;     // colour of pixels whose ray misses every solid
@@ -30,9 +29,6 @@ uniform vec3 u_light_dir;      // direction the light travels (normalized)
 uniform float u_delta;         // method_options.delta
 uniform int u_max_iterations;  // method_options.max_iterations
 uniform int u_march_steps;     // method_options.steps (march)
-uniform int u_want_normal;     // 0 skips the normal (intersect mode)
-uniform int u_want_params;     // 0: the entry/exit (u, v, w) channels are not read back
-uniform int u_samples;         // rays per pixel: 1, 4, 9 or 16 (stratified n x n)
 
 // What a method reports for one segment and one solid.
 struct Hit {
