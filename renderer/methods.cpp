@@ -11,7 +11,7 @@ const std::vector<MethodInfo>& methods() {
       {Method::Auto, "auto", "", {}, true, "picks the best available method for the scene"},
       {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", {}, true,
        "the paper's method: six face systems, Newton with a finite-difference Jacobian"},
-      {Method::Newton, "newton", "method_newton.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
+      {Method::Newton, "newton", "method_newton.glsl", {"solve_face.glsl"}, true,
        "Newton with the analytic Jacobian and watertight face borders"},
       {Method::Planes, "planes", "method_planes.glsl", {}, true,
        "closed-form clipping against face planes (convex faceted solids)"},

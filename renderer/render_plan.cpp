@@ -71,6 +71,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const std
     for (const Solid& s : solids) faces.push_back(analyze_faces(s));
   if (method == Method::Newton || method == Method::March) {
     f.curved_flags = true;
+    f.face_bounds = true;
     for (const FaceAnalysis& a : faces) f.curved.push_back(!a.convex_faceted);
   }
   std::vector<float> planes;
@@ -103,6 +104,17 @@ Program build_program(const std::vector<Solid>& solids, Method method, const std
   if (f.bounds) {
     prog.uniforms.push_back(floats("u_bounds_lo", 3, std::move(blo)));
     prog.uniforms.push_back(floats("u_bounds_hi", 3, std::move(bhi)));
+  }
+  if (f.face_bounds) {  // per parameter face, so a face system whose box the ray misses is skipped
+    std::vector<float> flo, fhi;
+    for (const Solid& s : solids)
+      for (int face = 0; face < 6; ++face) {
+        Bounds b = face_bounds(s, face);
+        append(flo, b.lo - prog.origin);
+        append(fhi, b.hi - prog.origin);
+      }
+    prog.uniforms.push_back(floats("u_face_lo", 3, std::move(flo)));
+    prog.uniforms.push_back(floats("u_face_hi", 3, std::move(fhi)));
   }
   return prog;
 }

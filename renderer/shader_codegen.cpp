@@ -102,6 +102,16 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   } else {
     out += "bool solid_span(int s, vec3 P, vec3 Q, out vec2 span) {\n  span = vec2(0.0, 1.0);\n  return true;\n}\n\n";
   }
+  if (features.face_bounds) {
+    out += "uniform vec3 u_face_lo[" + std::to_string(6 * solids.size()) + "];\n";
+    out += "uniform vec3 u_face_hi[" + std::to_string(6 * solids.size()) + "];\n";
+    out += "// False when P + t D misses the bounding box of parameter face `face` of solid `s`.\n";
+    out += "bool face_may_hit(int s, int face, vec3 P, vec3 D) {\n"
+           "  vec3 inv = 1.0 / D;\n"
+           "  vec3 a = (u_face_lo[6 * s + face] - P) * inv, b = (u_face_hi[6 * s + face] - P) * inv;\n"
+           "  vec3 lo = min(a, b), hi = max(a, b);\n"
+           "  return max(max(lo.x, lo.y), max(lo.z, 0.0)) <= min(min(hi.x, hi.y), min(hi.z, 1.0));\n}\n\n";
+  }
   if (features.curved_flags) {
     out += "// Solids with a curved face (more Newton seeds).\nconst bool SOLID_CURVED[" + ns + "] = bool[](";
     for (std::size_t i = 0; i < solids.size(); ++i)

@@ -23,6 +23,7 @@ struct ShaderFeatures {
   bool write_intervals = true;
   bool derivatives = false;   // solid_eval(): M and dM/du, dM/dv, dM/dw
   bool bounds = false;        // per-solid bounding boxes (solid_span)
+  bool face_bounds = false;   // per-face bounding boxes (face_may_hit)
   bool planes = false;        // face-plane arrays with per-solid ranges
   std::vector<std::size_t> plane_counts;  // planes per solid
   bool curved_flags = false;  // SOLID_CURVED[] constants

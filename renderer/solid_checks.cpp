@@ -87,4 +87,23 @@ Bounds sampled_bounds(const Solid& solid) {
   return b;
 }
 
+Bounds face_bounds(const Solid& solid, int face) {
+  constexpr int n = 32;
+  Bounds b{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
+  const double c = face & 1;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double x = double(i) / n, y = double(j) / n;
+      glm::dvec3 m = face < 2 ? evaluate_point(solid, c, x, y)
+                              : face < 4 ? evaluate_point(solid, x, c, y) : evaluate_point(solid, x, y, c);
+      b.lo = glm::min(b.lo, m);
+      b.hi = glm::max(b.hi, m);
+    }
+  const Bounds whole = sampled_bounds(solid);
+  glm::dvec3 margin = 0.1 * (b.hi - b.lo) + 1e-6 * glm::length(whole.hi - whole.lo) + 1e-12;
+  b.lo -= margin;
+  b.hi += margin;
+  return b;
+}
+
 }  // namespace tpps

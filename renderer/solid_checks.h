@@ -21,6 +21,10 @@ struct Bounds {
 };
 Bounds sampled_bounds(const Solid& solid);
 
+/// The same for one parameter face (0..5 = u=0 ... w=1): 33×33 samples, grown by 10 % of
+/// the face's extent and 1e-6 of the solid's, so a curved face cannot bulge out of it.
+Bounds face_bounds(const Solid& solid, int face);
+
 /// M(u,v,w) in double precision (CPU): Σ points[i]·weights[i](u,v,w).
 glm::dvec3 evaluate_point(const Solid& solid, double u, double v, double w);
 

@@ -41,28 +41,17 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   int nroots = 0;
   int nseeds = curved ? 5 : 1;
   for (int face = 0; face < 6; ++face) {
+    if (!face_may_hit(solid, face, P, D)) continue;
     for (int k = 0; k < nseeds; ++k) {
-      vec3 r, n;
-      if (!newton_face(solid, face, P, D, face_seed(k, span), curved, r, n, h.iterations)) continue;
+      vec3 r, n, inward;
+      if (!newton_face(solid, face, P, D, face_seed(k, span), curved, r, n, inward, h.iterations)) continue;
       if (!in_band(r)) continue;
       r = clamp(r, 0.0, 1.0);
       bool duplicate = false;
       for (int j = 0; j < nroots; ++j) duplicate = duplicate || abs(rt[j] - r.z) < 1e-6;
       if (duplicate || nroots == kMaxRoots) continue;
-      // Crossing direction: inward is +dM/d(fixed parameter) on its 0 face, - on its 1 face.
       vec3 uvw = face_uvw(face, r.xy);
-      mat3 dM;
-      solid_eval(solid, uvw, dM);
-      // The face normal, oriented to the side the inward parameter direction points to.
-      vec3 inward = dM[face / 2] * ((face & 1) == 0 ? 1.0 : -1.0);
-      vec3 fa, fb;
-      face_columns(dM, face, fa, fb);
-      vec3 fn = cross(fa, fb);
-      float side = dot(fn, inward);
-      if (side < 0.0) fn = -fn;
-      float along = dot(fn, D);
-      bool decided = abs(side) > 1e-6 * length(fn) * length(inward) && abs(along) > 1e-6 * length(fn) * length(D);
-      int dir = decided ? (along > 0.0 ? 1 : -1) : 0;
+      int dir = crossing_direction(n, inward, D);
       int j = nroots++;
       while (j > 0 && rt[j - 1] > r.z) {
         rt[j] = rt[j - 1];

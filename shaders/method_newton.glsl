@@ -3,7 +3,8 @@
 // solid_eval), convergence on the step and the residual, a watertight acceptance band at
 // face borders, seeds inside the solid's bounds span (several for curved solids), the
 // normal from dM/dx × dM/dy at the hit instead of three extra solves, and segments that
-// start or end inside the solid. Convex semantics: entry = first root, exit = last root
+// start or end inside the solid (from the crossing direction of the first and last
+// roots). Convex semantics: entry = first root, exit = last root
 // (method "march" reports every interval of a non-convex solid).
 
 Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
@@ -11,21 +12,26 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   vec3 D = Q - P;
   bool curved = SOLID_CURVED[solid];
   int nseeds = curved ? 5 : 1;
+  int first_dir = 0, last_dir = 0;  // crossing directions of the first and last roots
   for (int face = 0; face < 6; ++face) {
+    if (!face_may_hit(solid, face, P, D)) continue;
     for (int k = 0; k < nseeds; ++k) {
-      vec3 r, n;
-      if (!newton_face(solid, face, P, D, face_seed(k, span), curved, r, n, h.iterations)) continue;
+      vec3 r, n, inward;
+      if (!newton_face(solid, face, P, D, face_seed(k, span), curved, r, n, inward, h.iterations)) continue;
       if (!in_band(r)) continue;
       r = clamp(r, 0.0, 1.0);
+      int dir = crossing_direction(n, inward, D);
       if (dot(n, D) > 0.0) n = -n;  // against the ray at the entry
       h.hit = true;
       if (r.z < h.t_in) {
+        first_dir = dir;
         h.t_in = r.z;
         h.face_in = face;
         h.uvw_in = face_uvw(face, r.xy);
         h.normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
       }
       if (r.z > h.t_out) {
+        last_dir = dir;
         h.t_out = r.z;
         h.face_out = face;
         h.uvw_out = face_uvw(face, r.xy);
@@ -33,17 +39,13 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
     }
   }
   if (!h.hit) return h;
-  // A segment that starts (ends) inside crosses the boundary only once on that side.
-  vec3 p = h.uvw_in;
-  if (span.x == 0.0 && h.t_in > 0.0 && inside_at(solid, P, D, 0.0, p, h.iterations)) {
-    h.uvw_in = clamp(p, 0.0, 1.0);
+  // The first crossing leaves the solid: the segment starts inside (and symmetrically).
+  if (first_dir < 0) {
     h.t_in = 0.0;
     h.face_in = -1;
     h.normal = -normalize(D);
   }
-  p = h.uvw_out;
-  if (span.y == 1.0 && h.t_out < 1.0 && inside_at(solid, P, D, 1.0, p, h.iterations)) {
-    h.uvw_out = clamp(p, 0.0, 1.0);
+  if (last_dir > 0) {
     h.t_out = 1.0;
     h.face_out = -1;
   }

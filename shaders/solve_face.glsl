@@ -6,12 +6,15 @@ const float kBandT = 1e-6;     // and t in [-kBandT, 1 + kBandT]
 const float kStepTol = 4e-7;   // converged when the step is below this (parameters ~ 1)
 
 // Newton on F(x, y, t) = M(face; x, y) - (P + t D) from `seed`; true with the root in `root`
-// (and dM/dx × dM/dy there in `normal`) when it converged; the root may lie outside [0, 1].
+// when it converged (it may lie outside [0, 1]). There, `normal` = dM/dx × dM/dy and
+// `inward` = the derivative along the fixed parameter, signed to point into the solid.
 bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, out vec3 root,
-                 out vec3 normal, inout int iterations) {
+                 out vec3 normal, out vec3 inward, inout int iterations) {
   vec3 s = seed;
   root = s;
   normal = vec3(0.0);
+  inward = vec3(0.0);
+  float inward_sign = (face & 1) == 0 ? 1.0 : -1.0;
   float residual_tol = 2e-7 * (length(P) + length(P + D));
   for (int i = 0; i < u_max_iterations; ++i) {
     mat3 dM;
@@ -21,6 +24,7 @@ bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, ou
     if (i > 0 && length(F) <= residual_tol) {  // converged on the residual
       root = s;
       normal = cross(a, b);
+      inward = dM[face / 2] * inward_sign;
       return true;
     }
     mat3 J = mat3(a, b, -D);
@@ -33,6 +37,7 @@ bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, ou
     if (length(step) < kStepTol) {  // converged on the step
       root = s;
       normal = cross(a, b);
+      inward = dM[face / 2] * inward_sign;
       return true;
     }
     // A planar face has one root: once the iterate settles far outside the face, stop.
@@ -56,4 +61,14 @@ vec3 face_seed(int k, vec2 span) {
   if (k == 2) return vec3(0.5, 0.5, span.y);
   if (k == 3) return vec3(0.15, 0.15, mid);
   return vec3(0.85, 0.85, mid);
+}
+
+// How P + t D crosses a face at a root: +1 entering, -1 leaving, 0 undecided (a collapsed
+// parametrization there). The face normal is oriented by the inward parameter direction.
+int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
+  float side = dot(normal, inward);
+  vec3 n = side < 0.0 ? -normal : normal;
+  float along = dot(n, D);
+  bool decided = abs(side) > 1e-6 * length(normal) * length(inward) && abs(along) > 1e-6 * length(n) * length(D);
+  return decided ? (along > 0.0 ? 1 : -1) : 0;
 }

@@ -188,6 +188,14 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   gl_.UseProgram(program);
   set_uniforms(program, plan);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  {  // draw only into the targets this plan reads back (fewer stores per fragment)
+    GLenum buffers[kTargets];
+    for (int i = 0; i < kTargets; ++i) {
+      const unsigned bit = i < 5 ? (1u << i) : unsigned(kOutIntervals);
+      buffers[i] = (i == 0 || (plan.outputs & bit)) ? GL_COLOR_ATTACHMENT0 + i : GL_NONE;
+    }
+    gl_.DrawBuffers(kTargets, buffers);
+  }
   gl_.BindVertexArray(vao_);
   gl_.Viewport(0, 0, plan.width, plan.height);
   gl_.Enable(GL_SCISSOR_TEST);
