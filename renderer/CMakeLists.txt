@@ -3,7 +3,8 @@ file(GLOB TPPS_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/expr/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
 add_library(tpps_core STATIC ${TPPS_CORE_SOURCES})
 target_include_directories(tpps_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tpps_core PUBLIC TPPS_VERSION="${PROJECT_VERSION}")

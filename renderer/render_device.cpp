@@ -1,10 +1,70 @@
 #include "renderer/render_device.h"
 
-#include "renderer/error.h"
+#include <charconv>
+#include <cstdlib>
+#include <string_view>
 
 namespace tpps {
 
+namespace {
+
+// The fault-injection switch: process-wide, read once from TPPS_FAULT_INJECT.
+struct FaultInjection {
+  std::atomic<int> failing_draws{0};
+  std::atomic<long long> rebuild_delay_ms{0};
+  std::string env_error;  // a malformed TPPS_FAULT_INJECT (reported by RenderDevice)
+
+  FaultInjection() {
+    const char* env = std::getenv("TPPS_FAULT_INJECT");
+    if (!env || !*env) return;
+    std::string_view text(env);
+    const std::string_view draws = text.substr(0, text.find(','));
+    long long n = 0;
+    const bool count_ok = draws == "next-draw" ? (n = 1, true) : parse(draws, n);
+    bool delay_ok = true;
+    long long delay = 0;
+    if (draws.size() < text.size()) {
+      constexpr std::string_view key = "rebuild-delay-ms=";
+      const std::string_view rest = text.substr(draws.size() + 1);
+      delay_ok = rest.substr(0, key.size()) == key && parse(rest.substr(key.size()), delay);
+    }
+    if (!count_ok || !delay_ok || n > 1000000 || delay > 600000) {
+      env_error = "TPPS_FAULT_INJECT: expected 'next-draw' or a draw count, optionally followed by "
+                  "',rebuild-delay-ms=MS'; got '" + std::string(text) + "'";
+      return;
+    }
+    failing_draws = static_cast<int>(n);
+    rebuild_delay_ms = delay;
+  }
+
+  static bool parse(std::string_view s, long long& out) {
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && end == s.data() + s.size() && out >= 0;
+  }
+
+  // True when this draw is one of the injected failures (consumes it).
+  bool take() {
+    int n = failing_draws.load();
+    while (n > 0 && !failing_draws.compare_exchange_weak(n, n - 1)) {
+    }
+    return n > 0;
+  }
+};
+
+FaultInjection& faults() {
+  static FaultInjection f;
+  return f;
+}
+
+}  // namespace
+
+void inject_draw_failures(int draws, std::chrono::milliseconds rebuild_delay) {
+  faults().rebuild_delay_ms = rebuild_delay.count();
+  faults().failing_draws = draws;
+}
+
 RenderDevice::RenderDevice(const gl::PlatformOptions& options) {
+  if (!faults().env_error.empty()) throw InternalError(faults().env_error);
   std::promise<void> ready;
   std::future<void> started = ready.get_future();
   thread_ = std::thread(&RenderDevice::run, this, options, std::move(ready));
@@ -25,30 +85,64 @@ RenderDevice::~RenderDevice() {
   if (thread_.joinable()) thread_.join();
 }
 
-void RenderDevice::run(gl::PlatformOptions options, std::promise<void> ready) {
-  std::unique_ptr<gl::Driver> driver;
+std::string RenderDevice::last_failure() const {
+  std::lock_guard lock(failure_mutex_);
+  return last_failure_;
+}
+
+void RenderDevice::fail(const std::string& why) {
+  {
+    std::lock_guard lock(failure_mutex_);
+    last_failure_ = why;
+  }
+  healthy_ = false;
+  needs_rebuild_ = true;
+}
+
+bool RenderDevice::rebuild(const gl::PlatformOptions& options) {
+  driver_.reset();  // the old context goes first: one context per thread at a time
+  if (long long delay = faults().rebuild_delay_ms.load(); delay > 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay));
   try {
-    driver = std::make_unique<gl::Driver>(gl::create_platform(options));
-    renderer_ = driver->renderer();
-    version_ = driver->version();
-    backend_ = gl::to_string(driver->platform().kind());
-    description_ = driver->platform().description();
+    driver_ = std::make_unique<gl::Driver>(gl::create_platform(options));
+  } catch (const std::exception& e) {
+    std::lock_guard lock(failure_mutex_);
+    last_failure_ = std::string("rebuilding the GL context failed: ") + e.what();
+    return false;
+  }
+  needs_rebuild_ = false;
+  ++rebuilds_;
+  healthy_ = true;
+  return true;
+}
+
+void RenderDevice::run(gl::PlatformOptions options, std::promise<void> ready) {
+  try {
+    driver_ = std::make_unique<gl::Driver>(gl::create_platform(options));
+    renderer_ = driver_->renderer();
+    version_ = driver_->version();
+    backend_ = gl::to_string(driver_->platform().kind());
+    description_ = driver_->platform().description();
   } catch (...) {
     ready.set_exception(std::current_exception());
     return;
   }
   ready.set_value();
+  bool retry_before_next_task = false;  // a rebuild right after the failure did not work
   for (;;) {
-    std::function<void(gl::Driver&)> task;
+    if (needs_rebuild_ && !retry_before_next_task) retry_before_next_task = !rebuild(options);
+    std::function<void()> task;
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [&] { return stopping_ || !tasks_.empty(); });
-      if (tasks_.empty()) return;  // stopping, and everything queued is done
+      if (tasks_.empty()) break;  // stopping, and everything queued is done
       task = std::move(tasks_.front());
       tasks_.pop_front();
     }
-    task(*driver);
+    if (needs_rebuild_ && retry_before_next_task) retry_before_next_task = !rebuild(options);
+    task();
   }
+  driver_.reset();  // on this thread: the context is current here
 }
 
 std::future<DrawResult> RenderDevice::submit(RenderPlan plan, gl::StopToken stop) {
@@ -57,11 +151,18 @@ std::future<DrawResult> RenderDevice::submit(RenderPlan plan, gl::StopToken stop
   {
     std::lock_guard lock(mutex_);
     if (stopping_) throw InternalError("render device is shutting down");
-    tasks_.push_back([promise, plan = std::move(plan), stop](gl::Driver& driver) {
+    tasks_.push_back([this, promise, plan = std::move(plan), stop] {
       try {
+        if (!driver_) throw ContextLost("no GL context: " + last_failure());
         DrawResult r;
-        r.frame = driver.draw(plan, stop, r.stats);
+        if (faults().take()) throw ContextLost("injected GL failure (TPPS_FAULT_INJECT)");
+        r.frame = driver_->draw(plan, stop, r.stats);
         promise->set_value(std::move(r));
+      } catch (const InternalError& e) {
+        // A GL-layer failure: the context may be unusable. Unhealthy before the caller
+        // hears of it; the thread rebuilds the context before it takes the next task.
+        if (driver_) fail(e.what());
+        promise->set_exception(std::current_exception());
       } catch (...) {
         promise->set_exception(std::current_exception());
       }

@@ -100,6 +100,8 @@ std::string Metrics::text() const {
   out += "tpps_program_cache_hits_total " + std::to_string(cache_hits_) + "\n";
   help(out, "tpps_program_cache_misses_total", "counter", "Jobs that compiled a new GL program.");
   out += "tpps_program_cache_misses_total " + std::to_string(cache_misses_) + "\n";
+  help(out, "tpps_gpu_context_rebuilds_total", "counter", "GL contexts rebuilt after a draw failed in the GL layer.");
+  out += "tpps_gpu_context_rebuilds_total " + std::to_string(context_rebuilds.load()) + "\n";
   help(out, "tpps_compile_seconds_total", "counter", "Time spent compiling GL programs.");
   out += "tpps_compile_seconds_total " + number(compile_seconds_) + "\n";
   return out;

@@ -85,26 +85,36 @@ void presets(Service&, const httplib::Request&, httplib::Response& res) {
 void healthz(Service& s, const httplib::Request&, httplib::Response& res) {
   json body = {{"version", TPPS_VERSION},
                {"queue", {{"waiting", s.metrics.queue_depth.load()}, {"capacity", s.queue.capacity()}}}};
+  const DeviceState state = s.state();
   if (RenderDevice* device = s.device()) {
-    body["status"] = "ok";
     body["backend"] = device->backend();
     body["renderer"] = device->renderer();
     body["gl_version"] = device->gl_version();
-    res.set_content(body.dump(), "application/json");
-    return;
+    body["gpu_context_rebuilds"] = device->rebuilds();
+    if (state == DeviceState::Ready) {
+      body["status"] = "ok";
+      res.set_content(body.dump(), "application/json");
+      return;
+    }
   }
-  const bool starting = s.state() == DeviceState::Starting;
-  body["status"] = starting ? "starting" : "broken";
-  body["error"] = {{"code", "not_ready"},
-                   {"message", starting ? "the GL context is starting" : s.device_error()},
+  // Starting, Broken, or Recovering (a draw failed; the render thread rebuilds its context).
+  const char* status = state == DeviceState::Starting ? "starting" : state == DeviceState::Recovering ? "recovering" : "broken";
+  const char* code = state == DeviceState::Recovering ? "gpu_context_lost" : "not_ready";
+  body["status"] = status;
+  body["error"] = {{"code", code},
+                   {"message", state == DeviceState::Starting ? "the GL context is starting" : s.device_error()},
                    {"path", ""}};
   res.status = 503;
   res.set_header("Retry-After", "1");
   res.set_content(body.dump(), "application/json");
-  last_error_code() = "not_ready";
+  last_error_code() = code;
 }
 
 void metrics(Service& s, const httplib::Request&, httplib::Response& res) {
+  if (RenderDevice* device = s.device()) {
+    s.metrics.ready = device->healthy() ? 1 : 0;
+    s.metrics.context_rebuilds = device->rebuilds();
+  }
   res.set_content(s.metrics.text(), "text/plain; version=0.0.4; charset=utf-8");
 }
 

@@ -66,6 +66,12 @@ HttpError not_ready(const Service& s) {
           1};
 }
 
+// A GL context lost mid-job: the render thread rebuilds it, a retry should succeed.
+HttpError context_lost(const ContextLost& e) {
+  return {503, "gpu_context_lost",
+          std::string("the GL context failed during this job and is being rebuilt; retry (") + e.what() + ")", "", 1};
+}
+
 // Queues `job` and waits for it, cancelling it when the client hangs up. Throws HttpError
 // for a full queue (503), a passed deadline (504) or a cancelled / dropped job.
 void run_job(Service& s, const httplib::Request& req, const std::shared_ptr<Job>& job) {
@@ -98,6 +104,9 @@ void run_job(Service& s, const httplib::Request& req, const std::shared_ptr<Job>
       throw HttpError{499, "client_closed_request", "the client closed the connection; the job was cancelled", ""};
     }
     throw HttpError{503, "shutting_down", "the service is shutting down", "", 1};
+  } catch (const ContextLost& e) {
+    s.metrics.count_rejected("gpu_context_lost");
+    throw context_lost(e);
   }
 }
 

@@ -31,7 +31,14 @@ void Service::stop_device() {
   device_.reset();
 }
 
+DeviceState Service::state() const {
+  const DeviceState s = state_.load();
+  if (s == DeviceState::Ready && !device_->healthy()) return DeviceState::Recovering;
+  return s;
+}
+
 std::string Service::device_error() const {
+  if (state() == DeviceState::Recovering) return device_->last_failure();
   std::lock_guard lock(mutex_);
   return error_;
 }

@@ -36,8 +36,9 @@ struct HttpError {
   int retry_after_s = 0;  // > 0: a Retry-After header
 };
 
-/// Where the GL context stands.
-enum class DeviceState { Starting, Ready, Broken };
+/// Where the GL context stands. Recovering: a draw failed in the GL layer and the render
+/// thread is rebuilding its context (requests still queue; /healthz answers 503).
+enum class DeviceState { Starting, Ready, Recovering, Broken };
 
 class Service {
  public:
@@ -50,10 +51,10 @@ class Service {
   /// Drains the queue and destroys the device.
   void stop_device();
 
-  DeviceState state() const { return state_.load(); }
+  DeviceState state() const;
   std::string device_error() const;
-  /// Non-null once state() == Ready.
-  RenderDevice* device() const { return state() == DeviceState::Ready ? device_.get() : nullptr; }
+  /// Non-null once the device is up (Ready or Recovering) until stop_device().
+  RenderDevice* device() const { return state_.load() == DeviceState::Ready ? device_.get() : nullptr; }
 
   const ServerOptions options;
   Metrics metrics;

@@ -7,7 +7,8 @@ target_link_libraries(tpps_server_tests PRIVATE tpps_server GTest::gtest GTest::
 target_compile_definitions(tpps_server_tests PRIVATE TPPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tpps_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-# `tpps serve` as a process: SIGTERM drains and exits 0; the viewer page in Chromium.
+# `tpps serve` as a process: SIGTERM drains and exits 0 (idle and under load), GL failure
+# injection and recovery; the viewer page in Chromium.
 find_program(TPPS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT TPPS_PYTHON3)
   find_program(TPPS_PYTHON3 python3)
@@ -17,6 +18,14 @@ if(TPPS_PYTHON3)
   add_test(NAME server.serve_process
            COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/serve_process_test.py $<TARGET_FILE:tpps>)
   set_tests_properties(server.serve_process PROPERTIES TIMEOUT 120)
+  # SIGTERM with jobs queued: every answer whole (PNG decodes / clean 503 JSON), exit 0.
+  add_test(NAME server.sigterm_load
+           COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_load_test.py $<TARGET_FILE:tpps>)
+  set_tests_properties(server.sigterm_load PROPERTIES TIMEOUT 300)
+  # TPPS_FAULT_INJECT: a failed draw answers 503, the context is rebuilt, /healthz recovers.
+  add_test(NAME server.fault_inject
+           COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/fault_inject_test.py $<TARGET_FILE:tpps>)
+  set_tests_properties(server.fault_inject PROPERTIES TIMEOUT 120)
   if(TPPS_CHROMIUM)
     add_test(NAME server.viewer_page
              COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.py $<TARGET_FILE:tpps> ${TPPS_CHROMIUM})

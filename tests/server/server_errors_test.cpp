@@ -21,6 +21,21 @@ struct BadInput {
   const char* content_type = "application/json";
 };
 
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+// "P0":[0,0,0],"P1":[1,0,0],... (n points, the first four spanning 3D).
+std::string many_points(int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i)
+    out += (i ? "," : "") + std::string("\"P") + std::to_string(i) + "\":[" + std::to_string(i % 4 == 1) + "," +
+           std::to_string(i % 4 == 2) + "," + std::to_string(i % 4 == 3) + "]";
+  return out;
+}
+
 std::string unavailable_method() {
   for (const MethodInfo& m : methods())
     if (!m.available) return m.name;
@@ -56,6 +71,26 @@ TEST_F(ServerTest, BadInputMatrix) {
        "payload_too_large", ""},
       {"wrong content type", R"({"solids":[)" + kSolid + "]}", 415, "unsupported_media_type", "Content-Type",
        "text/plain"},
+      // Hostile input meant to exhaust the renderer: refused by limits before any GL work.
+      {"expression nested too deep", R"({"solids":[{)" + kUnit + R"(,"weights":{"A":")" + std::string(100, '(') + "u" +
+       std::string(100, ')') + R"(","B":"v","C":"w"}}]})", 400, "invalid_expression", "solids[0].weights.A"},
+      {"expression too long", R"({"solids":[{)" + kUnit + R"(,"weights":{"A":"u)" + repeat("+0*u", 1100) +
+       R"(","B":"v","C":"w"}}]})", 400, "invalid_expression", "solids[0].weights.A"},
+      {"GLSL in an expression", R"({"solids":[{)" + kUnit + R"(,"weights":{"A":"u; discard;","B":"v","C":"w"}}]})", 400,
+       "invalid_expression", "solids[0].weights.A"},
+      {"enormous max_iterations", R"({"solids":[)" + kSolid + R"(],"method_options":{"max_iterations":1000000000}})", 400,
+       "invalid_scene", "method_options.max_iterations"},
+      {"giant image within the schema", R"({"solids":[)" + kSolid + R"(],"image":{"width":4096,"height":4096}})", 422,
+       "image_too_large", "image"},
+      {"giant image beyond the schema", R"({"solids":[)" + kSolid + R"(],"image":{"width":8192,"height":8192}})", 400,
+       "invalid_scene", "image.width"},
+      {"thousands of solids", R"({"solids":[)" + repeat(kSolid + ",", 499) + kSolid + "]}", 400, "invalid_scene", "solids"},
+      {"too many points", R"({"solids":[{"points":{)" + many_points(33) + R"(},"weights":{"P1":"u","P2":"v","P3":"w"}}]})", 400, "invalid_scene",
+       "solids[0].points"},
+      {"deeply nested JSON", R"({"solids":[)" + std::string(20000, '[') + std::string(20000, ']') + "]}", 400,
+       "invalid_scene", "solids[0]"},
+      {"a path for a preset", R"({"solids":[{"preset":"../../../etc/passwd",)" + kUnit + "}]}", 400, "invalid_scene",
+       "solids[0].preset"},
   };
   if (std::string m = unavailable_method(); !m.empty())
     cases.push_back({"method not built", R"({"solids":[)" + kSolid + R"(],"method":")" + m + "\"}", 422,
@@ -72,6 +107,10 @@ TEST_F(ServerTest, BadInputMatrix) {
     EXPECT_EQ(e["path"], c.path) << r->body;
     EXPECT_FALSE(e["message"].get<std::string>().empty());
   }
+  // None of it reached the render thread: no job ran, no program was compiled.
+  const std::string before = get("/metrics")->body;
+  EXPECT_EQ(before.find("tpps_renders_total{"), std::string::npos) << before;
+  EXPECT_NE(before.find("tpps_program_cache_misses_total 0"), std::string::npos);
   // The intersect endpoint shares the schema and the error form.
   auto r = post("/v1/intersect", R"({"solid":)" + kSolid + R"(,"segments":[[[0,0],[1,1,1]]]})");
   ASSERT_TRUE(r);
@@ -172,6 +211,41 @@ TEST_F(ServerTest, StopFinishesInFlightWork) {
   t.join();
   EXPECT_EQ(status.load(), 200);
   EXPECT_FALSE(get("/healthz")) << "no longer accepting";
+}
+
+}  // namespace tpps::server::test
+
+namespace tpps::server::test {
+
+// --max-pixels bounds both the image and the intersect segment list, before any GL work.
+TEST(ServerLimits, PixelAndSegmentLimitsFollowTheOptions) {
+  ServerOptions o = test_options();
+  o.max_pixels = 100;
+  HttpServer server(o);
+  const int port = server.bind();
+  server.start();
+  ASSERT_TRUE(server.wait_ready(std::chrono::seconds(30))) << server.service().device_error();
+  httplib::Client c("127.0.0.1", port);
+  c.set_read_timeout(60, 0);
+
+  auto r = c.Post("/v1/render", R"({"solids":[)" + kSolid + R"(],"image":{"width":11,"height":10}})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422);
+  EXPECT_EQ(error_of(r)["code"], "image_too_large");
+
+  std::string segments;
+  for (int i = 0; i < 101; ++i) segments += std::string(i ? "," : "") + "[[7,5,4],[0,1," + std::to_string(i) + "]]";
+  r = c.Post("/v1/intersect", R"({"solid":)" + kSolid + R"(,"segments":[)" + segments + "]}", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(error_of(r)["code"], "too_many_segments");
+  EXPECT_EQ(error_of(r)["path"], "segments");
+
+  const std::string metrics = c.Get("/metrics")->body;
+  EXPECT_EQ(metrics.find("tpps_renders_total{"), std::string::npos) << "nothing reached the render thread";
+  r = c.Post("/v1/render", R"({"solids":[)" + kSolid + R"(],"image":{"width":10,"height":10}})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
 }
 
 }  // namespace tpps::server::test
