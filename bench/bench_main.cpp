@@ -13,6 +13,7 @@
 
 #include "bench/bench_null.h"
 #include "renderer/accuracy/accuracy_report.h"
+#include "renderer/accuracy/curved_accuracy.h"
 #include "renderer/face_planes.h"
 #include "renderer/image_encode.h"
 #include "renderer/render_device.h"
@@ -108,6 +109,12 @@ int main(int argc, char** argv) {
       if (!wanted(c)) continue;
       // Accuracy once per configuration, at a fixed resolution, against the oracle.
       json accuracy = nullptr;
+      if (!faceted && c.method != "null" && !no_accuracy) {  // curved: the CPU reference
+        tpps::Scene s = tpps::parse_scene(scene_with(base, c, accuracy_w, accuracy_h));
+        json full = tpps::curved_accuracy_json(tpps::run_curved_accuracy(device, s, s.method));
+        accuracy = {{"width", accuracy_w}, {"height", accuracy_h}, {"against", "reference"},
+                    {"coverage", full["coverage"]}, {"depth", full["depth"]}};
+      }
       if (faceted && c.method != "null" && !no_accuracy) {
         tpps::Scene s = tpps::parse_scene(scene_with(base, c, accuracy_w, accuracy_h));
         tpps::AccuracyOptions opt;

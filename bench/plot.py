@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLORS = {"newton-fd": "tab:red", "newton": "tab:blue", "planes": "tab:green", "march": "tab:purple",
+COLORS = {"exact": "tab:gray", "newton-fd": "tab:red", "newton": "tab:blue", "planes": "tab:green", "march": "tab:purple",
           "tessellation": "tab:orange", "null": "black"}
 
 
@@ -51,7 +51,7 @@ def speed_vs_accuracy(rows, out_path):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(f"ms / frame at {size[0]}x{size[1]} (llvmpipe)")
-        ax.set_ylabel("max |t - t_exact| (oracle, 320x240 rays)")
+        ax.set_ylabel("max |t - t_ref| (exact oracle or CPU reference, 320x240 rays)")
         ax.set_title(scene)
         ax.grid(True, which="both", alpha=0.3)
         handles, labels = ax.get_legend_handles_labels()

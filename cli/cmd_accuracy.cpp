@@ -5,6 +5,8 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "renderer/accuracy/accuracy_report.h"
+#include "renderer/accuracy/curved_accuracy.h"
+#include "renderer/face_planes.h"
 #include "renderer/image_encode.h"
 #include "renderer/scene_json.h"
 
@@ -33,10 +35,19 @@ int run_accuracy_command(const AccuracyArgs& a) {
   Scene scene = parse_scene(request);
   AccuracyOptions options;
   options.method = scene.method;
-  options.against = parse_method(a.against, "--against");
+  options.against = a.against == "reference" ? Method::Exact : parse_method(a.against, "--against");
   options.tolerance = {a.ambiguous_ulps, a.depth_relative};
   options.heatmap = !a.heatmap.empty();
   RenderDevice device(backend_options(a.backend));
+  bool faceted = true;
+  for (const Solid& s : scene.solids) faceted = faceted && analyze_faces(s).convex_faceted;
+  if (!faceted || a.against == "reference") {  // curved or non-convex: the CPU reference
+    const CurvedAccuracy curved = run_curved_accuracy(device, scene, scene.method, a.depth_relative);
+    const std::string text = curved_accuracy_json(curved).dump(2) + "\n";
+    if (a.output.empty()) std::cout << text;
+    else write_file_atomic(a.output, std::vector<unsigned char>(text.begin(), text.end()));
+    return kExitOk;
+  }
   const AccuracyReport report = run_accuracy(device, scene, options);
   const std::string text = accuracy_json(report).dump(2) + "\n";
   if (a.output.empty()) {
@@ -61,7 +72,9 @@ static void register_accuracy(CLI::App& app, int& exit_code) {
       "  tpps accuracy examples/tetrahedron.json --method newton-fd --heatmap errors.png");
   cmd->add_option("scene", args->scene, "scene JSON file, or - for stdin")->required();
   cmd->add_option("--method", args->method, "method under test (overrides \"method\")");
-  cmd->add_option("--against", args->against, "reference method (default exact)");
+  cmd->add_option("--against", args->against,
+                  "reference: exact (default; convex faceted solids) or reference (the CPU double-precision "
+                  "reference, used automatically for curved or non-convex solids)");
   cmd->add_option("-o,--output", args->output, "write the JSON report here instead of stdout");
   cmd->add_option("--heatmap", args->heatmap, "write a PNG of where the errors are");
   cmd->add_option("--width", args->width, "image width (overrides image.width)")->check(CLI::Range(1, 8192));

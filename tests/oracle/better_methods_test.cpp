@@ -1,11 +1,14 @@
 // Issue 5's bar: newton and planes make zero wrong results on the stability suite (ambiguous
 // cases allowed), march stays at or below its recorded count, nothing is NaN, and generic
 // rays agree with the oracle to 1e-5 in t.
+#include <fstream>
 #include <map>
 
 #include <gtest/gtest.h>
 
+#include "renderer/accuracy/curved_accuracy.h"
 #include "renderer/accuracy/stability_families.h"
+#include "renderer/scene_json.h"
 #include "renderer/accuracy/stability_run.h"
 #include "renderer/render_device.h"
 
@@ -32,6 +35,28 @@ TEST(BetterMethods, StabilitySuiteAgainstTheOracle) {
     EXPECT_LE(row.tally.wrong, allowed);
     if (row.family == "generic" || row.family == "offset-1e4" || row.family == "scaled-1e-4")
       EXPECT_LE(row.tally.max_t_error, 1e-5);
+  }
+}
+
+TEST(BetterMethods, CurvedSolidsAgreeWithTheCpuReference) {
+  // A quarter cylinder and a non-convex quarter annulus, every pixel ray against the CPU
+  // reference (double): newton and march make no mismatch; the paper's newton-fd picks wrong
+  // roots on the curved face (recorded as a finding, not asserted).
+  for (const char* file : {"cylinder-sector", "annulus-sector"}) {
+    std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/" + file + ".json");
+    nlohmann::json scene = nlohmann::json::parse(in);
+    scene["image"]["width"] = 96;
+    scene["image"]["height"] = 72;
+    const Scene s = parse_scene(scene);
+    for (Method m : {Method::Newton, Method::March}) {
+      SCOPED_TRACE(std::string(file) + " / " + to_string(m));
+      const CurvedAccuracy r = run_curved_accuracy(device(), s, m);
+      EXPECT_GT(r.hits_reference, 500);
+      EXPECT_EQ(r.holes, 0);
+      EXPECT_EQ(r.spurious, 0);
+      EXPECT_EQ(r.depth_off, 0);
+      EXPECT_LE(r.t_error.max, 1e-5);
+    }
   }
 }
 
