@@ -33,8 +33,9 @@ TEST(BetterMethods, StabilitySuiteAgainstTheOracle) {
     long allowed = 0;
     if (row.method == Method::March && march_recorded.count(row.family)) allowed = march_recorded.at(row.family);
     EXPECT_LE(row.tally.wrong, allowed);
-    if (row.family == "generic" || row.family == "offset-1e4" || row.family == "scaled-1e-4")
+    if (row.family == "generic" || row.family == "offset-1e4" || row.family == "scaled-1e-4") {
       EXPECT_LE(row.tally.max_t_error, 1e-5);
+    }
   }
 }
 
