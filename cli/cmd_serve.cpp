@@ -1,4 +1,4 @@
-// `tpps serve`: the HTTP render service (server/API-HTTP.md) until SIGTERM/SIGINT.
+// `tpps serve`: the HTTP render service (api.md, HTTP) until SIGTERM/SIGINT.
 #include <signal.h>
 
 #include <iostream>
