@@ -21,16 +21,17 @@ bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, ou
     vec3 F = solid_eval(solid, face_uvw(face, s.xy), dM) - (P + s.z * D);
     vec3 a, b;
     face_columns(dM, face, a, b);
-    if (i > 0 && length(F) <= residual_tol) {  // converged on the residual
-      root = s;
-      normal = cross(a, b);
-      inward = dM[face / 2] * inward_sign;
-      return true;
-    }
     mat3 J = mat3(a, b, -D);
     float det = determinant(J);
     if (!(abs(det) > 1e-12 * length(a) * length(b) * length(D))) return false;  // singular face
     vec3 step = inverse(J) * F;
+    if (i > 0 && length(F) <= residual_tol) {  // converged on the residual: polish once
+      root = s - step;
+      normal = cross(a, b);
+      inward = dM[face / 2] * inward_sign;
+      iterations += 1;
+      return true;
+    }
     s -= step;
     iterations += 1;
     if (any(isnan(s)) || any(isinf(s))) return false;
