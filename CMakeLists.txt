@@ -12,7 +12,8 @@ endif()
 option(TPPS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 if(TPPS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # vptr needs RTTI of every polymorphic base; Debian's glslang is built without it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -33,3 +33,26 @@ bless: build
 
 clean:
 	rm -rf $(BUILD) out
+
+# libFuzzer (clang) on the scene JSON and the expression parsers, FUZZ_SECONDS each, in
+# build-fuzz/ (fuzz/run.sh; seed corpus fuzz/corpus/, findings in fuzz/RESULTS.md).
+FUZZ_SECONDS ?= 60
+.PHONY: fuzz
+fuzz: deps
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) BUILD_FUZZ=$(CURDIR)/build-fuzz ./fuzz/run.sh
+
+# ASan + UBSan build in build-sanitize/ running every test there; any report fails the test.
+# LeakSanitizer ignores leaks inside Mesa/LLVM/GLVND only (tests/sanitizer/lsan.supp).
+# CTEST_ARGS narrows the run, e.g. make test-sanitize CTEST_ARGS='-R Expr'.
+SANITIZE_BUILD ?= build-sanitize
+CTEST_ARGS ?=
+.PHONY: test-sanitize
+test-sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPPS_SANITIZE=ON \
+	  -DCMAKE_PROJECT_INCLUDE=$(CURDIR)/tests/sanitizer/sanitize.cmake > /dev/null
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	@cd $(SANITIZE_BUILD) && \
+	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0 \
+	  ctest --output-on-failure -j 1 $(CTEST_ARGS)

@@ -128,7 +128,7 @@ void add_method_uniforms(const MethodOptions& o, std::vector<UniformValue>& out)
 void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog) {
   plan.method = method;
   plan.fragment_source = assemble_fragment_program(solids, method, prog.features);
-  constexpr std::size_t kMaxProgramBytes = 1u << 20;  // derivatives of huge products explode
+  constexpr std::size_t kMaxProgramBytes = 96u << 10;  // compile time grows with it (57 KiB: ~15 s on llvmpipe)
   if (plan.fragment_source.size() > kMaxProgramBytes)
     throw UserError("solids", "the weight expressions generate " + std::to_string(plan.fragment_source.size() >> 10) +
                                   " KiB of GLSL (limit " + std::to_string(kMaxProgramBytes >> 10) +

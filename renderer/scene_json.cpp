@@ -137,6 +137,19 @@ void read_weights_solid(const json& value, const std::string& path, Solid& solid
   }
 }
 
+// Sum of the weight texts in `solids` (an array of SOLID), before parsing any of them.
+void check_expression_budget(const json& solids, const std::string& path) {
+  std::size_t total = 0;
+  for (const json& s : solids) {
+    if (!s.is_object() || !s.contains("weights") || !s["weights"].is_object()) continue;
+    for (const auto& [name, w] : s["weights"].items())
+      if (w.is_string()) total += w.get_ref<const std::string&>().size();
+  }
+  if (total > kMaxExpressionBytesPerRequest)
+    throw UserError(path, "the weight expressions total " + std::to_string(total) + " bytes (limit " +
+                              std::to_string(kMaxExpressionBytesPerRequest) + " per request)");
+}
+
 }  // namespace
 
 Solid parse_solid(const json& value, const std::string& path, std::size_t index) {
@@ -238,6 +251,7 @@ Scene parse_scene(const json& request) {
   if (!solids.is_array()) throw UserError("solids", "expected an array of solids, got " + describe(solids));
   if (solids.empty() || solids.size() > static_cast<std::size_t>(kMaxSolids))
     throw UserError("solids", "expected 1 to " + std::to_string(kMaxSolids) + " solids, got " + std::to_string(solids.size()));
+  check_expression_budget(solids, "solids");
   for (std::size_t i = 0; i < solids.size(); ++i) scene.solids.push_back(parse_solid(solids[i], join("solids", i), i));
   if (request.contains("camera")) scene.camera = parse_camera(request["camera"], "camera");
   if (request.contains("image")) scene.image = parse_image(request["image"], "image");
@@ -258,6 +272,7 @@ IntersectRequest parse_intersect_request(const json& request) {
   require_object(request, "", {"solid", "segments", "method", "method_options"});
   IntersectRequest r;
   if (!request.contains("solid")) throw UserError("solid", "required field is missing");
+  check_expression_budget(json::array({request["solid"]}), "solid");
   r.solid = parse_solid(request["solid"], "solid", 0);
   if (!request.contains("segments")) throw UserError("segments", "required field is missing");
   const json& segs = request["segments"];

@@ -16,6 +16,9 @@ inline constexpr int kMaxImageSide = 8192;
 inline constexpr long long kMaxPixels = 1LL << 24;
 inline constexpr int kMaxIterations = 10000;
 inline constexpr std::size_t kMaxSegments = 1u << 20;
+/// All weight expressions of a request together (each is also ≤ 4 KiB): bounds the CPU
+/// checks and the GLSL compile, which grow with the expressions, before any work.
+inline constexpr std::size_t kMaxExpressionBytesPerRequest = 16384;
 
 /// Parses JSON text (syntax errors name the byte offset) into a value.
 nlohmann::json parse_json_text(std::string_view text);

@@ -134,3 +134,26 @@ TEST(SceneJson, IntersectRequest) {
 
 }  // namespace
 }  // namespace tpps
+
+namespace tpps {
+namespace {
+
+TEST(SceneJson, ExpressionBudgetPerRequest) {
+  // Each weight is under the 4 KiB limit, all of them together are not: refused before any
+  // expression is parsed or evaluated.
+  std::string long_weight = "u";
+  while (long_weight.size() < 4000) long_weight += "+u*0";
+  nlohmann::json solid = {{"points", {{"A", {0, 0, 0}}, {"B", {1, 0, 0}}, {"C", {0, 1, 0}}, {"D", {0, 0, 1}}}},
+                          {"weights", {{"B", long_weight}, {"C", long_weight}, {"D", long_weight}}}};
+  nlohmann::json request = {{"solids", {solid, solid}}};
+  try {
+    parse_scene(request);
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.path(), "solids");
+    EXPECT_NE(e.message().find("limit 16384"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tpps
