@@ -12,7 +12,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   vec3 D = Q - P;
   bool curved = SOLID_CURVED[solid];
   int nseeds = curved ? 5 : 1;
-  int first_dir = 0, last_dir = 0;  // crossing directions of the first and last roots
+  int dir_lo = 2, dir_hi = -2;  // range of the crossing directions over all roots
   for (int face = 0; face < 6; ++face) {
     if (!face_may_hit(solid, face, P, D)) continue;
     for (int k = 0; k < nseeds; ++k) {
@@ -21,17 +21,17 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       if (!in_band(r)) continue;
       r = clamp(r, 0.0, 1.0);
       int dir = crossing_direction(n, inward, D);
+      dir_lo = min(dir_lo, dir);
+      dir_hi = max(dir_hi, dir);
       if (dot(n, D) > 0.0) n = -n;  // against the ray at the entry
       h.hit = true;
       if (r.z < h.t_in) {
-        first_dir = dir;
         h.t_in = r.z;
         h.face_in = face;
         h.uvw_in = face_uvw(face, r.xy);
         h.normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
       }
       if (r.z > h.t_out) {
-        last_dir = dir;
         h.t_out = r.z;
         h.face_out = face;
         h.uvw_out = face_uvw(face, r.xy);
@@ -39,15 +39,23 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
     }
   }
   if (!h.hit) return h;
-  // The first crossing leaves the solid: the segment starts inside (and symmetrically).
-  if (first_dir < 0) {
-    h.t_in = 0.0;
-    h.face_in = -1;
-    h.normal = -normalize(D);
-  }
-  if (last_dir > 0) {
-    h.t_out = 1.0;
-    h.face_out = -1;
+  // One distinct crossing: the segment starts inside (every face there says it leaves) or
+  // ends inside (every face says it enters); mixed or undecided directions mean a touch.
+  // With two or more crossings (entry and exit) the directions are not needed.
+  // One distinct crossing: the segment starts inside (every face there says it leaves) or
+  // ends inside (every face says it enters); mixed or undecided directions mean a touch.
+  // With two or more crossings (entry and exit) the directions are not needed. (A point
+  // inversion would settle the rare vertex cases too, but llvmpipe runs a loop body at least
+  // once per pixel: it cost half the speed.)
+  if (h.t_out - h.t_in <= 1e-6) {
+    if (dir_hi < 0) {
+      h.t_in = 0.0;
+      h.face_in = -1;
+      h.normal = -normalize(D);
+    } else if (dir_lo > 0) {
+      h.t_out = 1.0;
+      h.face_out = -1;
+    }
   }
   return h;
 }
