@@ -4,7 +4,7 @@
 #   docker build -f docker/Dockerfile -t tpps .
 #   docker run --rm -p 8080:8080 tpps                       # -> tpps serve on :8080
 #   docker run --rm -v $PWD/scenes:/in -v $PWD/out:/out tpps batch /in -o /out
-# See docs-deploy.md for replicas (docker/compose.yaml) and Kubernetes (docker/k8s/).
+# See README.md ("Running at scale") for replicas (docker/compose.yaml) and Kubernetes (docker/k8s/).
 #
 # NVIDIA GPUs (NVIDIA Container Toolkit): run with `--gpus all` (compose: deploy.resources
 # .reservations.devices; k8s: nvidia.com/gpu limits). The toolkit mounts libEGL_nvidia.so.0

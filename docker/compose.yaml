@@ -3,7 +3,7 @@
 #   curl -s --json @examples/tetrahedron.json http://127.0.0.1:8080/v1/render -o out.png
 # Why replicas: each tpps process has one render thread, and llvmpipe already spreads one
 # draw over every core the process gets, so more throughput means more processes, each
-# pinned to its share of the cores (LP_NUM_THREADS = cpus). See docs-deploy.md.
+# pinned to its share of the cores (LP_NUM_THREADS = cpus). See README.md, "Running at scale".
 name: tpps
 
 x-replica-cpus: &cpus "2"

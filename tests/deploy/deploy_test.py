@@ -5,7 +5,7 @@ usage: deploy_test.py TPPS_BINARY SOURCE_DIR
 
 - docker/Dockerfile is multi-stage on debian:bookworm and installs build packages only through
   scripts/install-deps.sh + scripts/packages.txt (the single package list);
-- every YAML file under docker/ parses, and holds what docs-deploy.md promises (replicas behind
+- every YAML file under docker/ parses, and holds what README.md ("Running at scale") promises (replicas behind
   nginx; Deployment probes on /healthz, Service, HPA, Indexed Job with --shard I/N, N = completions);
 - every flag a tpps command line in the Dockerfile or the YAML passes exists in
   `tpps serve --help` / `tpps batch --help` of the built binary;
