@@ -1,10 +1,14 @@
 // `tpps serve`: the HTTP render service (api.md, HTTP) until SIGTERM/SIGINT.
 #include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <iostream>
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "renderer/error.h"
 #include "server/http_server.h"
 
 namespace tpps::cli {
@@ -15,15 +19,36 @@ struct ServeArgs {
   std::string backend;
 };
 
+// SIGTERM/SIGINT go through a process-wide handler into a pipe, so the signal is caught
+// whichever thread the kernel picks (a thread started by a library before the mask was
+// set would otherwise take the default action and kill the process mid-answer).
+int g_stop_pipe[2] = {-1, -1};
+
+void on_stop_signal(int signal_number) {
+  const unsigned char byte = static_cast<unsigned char>(signal_number);
+  [[maybe_unused]] ssize_t n = ::write(g_stop_pipe[1], &byte, 1);
+}
+
+int wait_for_stop_signal() {
+  unsigned char byte = 0;
+  for (;;) {
+    ssize_t n = ::read(g_stop_pipe[0], &byte, 1);
+    if (n == 1) return byte;
+    if (n < 0 && errno == EINTR) continue;
+    return SIGTERM;
+  }
+}
+
 int run_serve(ServeArgs& a) {
   a.options.platform = backend_options(a.backend);
   a.options.log = &std::cerr;
-  // Block the stop signals in every thread (they inherit this mask) and wait for them here.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  if (::pipe(g_stop_pipe) != 0) throw InternalError("cannot create the stop-signal pipe");
+  struct sigaction action = {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  ::sigaction(SIGTERM, &action, nullptr);
+  ::sigaction(SIGINT, &action, nullptr);
   ::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not end the process
 
   server::HttpServer http(a.options);
@@ -38,8 +63,7 @@ int run_serve(ServeArgs& a) {
   else
     std::cerr << "tpps serve: error: no GL context: " << http.service().device_error()
               << "; /healthz and renders answer 503" << std::endl;
-  int signal_number = 0;
-  sigwait(&stop_signals, &signal_number);
+  const int signal_number = wait_for_stop_signal();
   std::cerr << "tpps serve: " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
             << ": no longer accepting; finishing queued jobs" << std::endl;
   http.stop();
