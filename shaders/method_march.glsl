@@ -44,9 +44,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
     if (!face_may_hit(solid, face, P, D)) continue;
     for (int k = 0; k < nseeds; ++k) {
       vec3 r, n, inward;
-      if (!newton_face(solid, face, P, D, face_seed(k, span), curved, r, n, inward, h.iterations)) continue;
-      if (!in_band(r)) continue;
-      r = clamp(r, 0.0, 1.0);
+      if (!face_root(solid, face, k, P, D, span, curved, r, n, inward, h.iterations)) continue;
       bool duplicate = false;
       for (int j = 0; j < nroots; ++j) duplicate = duplicate || abs(rt[j] - r.z) < 1e-6;
       if (duplicate || nroots == kMaxRoots) continue;

@@ -73,3 +73,13 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
   bool decided = abs(side) > 1e-6 * length(normal) * length(inward) && abs(along) > 1e-6 * length(n) * length(D);
   return decided ? (along > 0.0 ? 1 : -1) : 0;
 }
+
+// Seed k on `face`: true with an accepted root (inside the watertight band, clamped to
+// [0, 1]) in `root`; `normal` and `inward` as for newton_face.
+bool face_root(int solid, int face, int k, vec3 P, vec3 D, vec2 span, bool curved, out vec3 root,
+               out vec3 normal, out vec3 inward, inout int iterations) {
+  if (!newton_face(solid, face, P, D, face_seed(k, span), curved, root, normal, inward, iterations)) return false;
+  if (!in_band(root)) return false;
+  root = clamp(root, 0.0, 1.0);
+  return true;
+}

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/test_device.h"
+
 #include "renderer/accuracy/curved_accuracy.h"
 #include "renderer/accuracy/stability_families.h"
 #include "renderer/scene_json.h"
@@ -15,10 +17,7 @@
 namespace tpps {
 namespace {
 
-RenderDevice& device() {
-  static RenderDevice d(gl::PlatformOptions{});
-  return d;
-}
+using testing::device;
 
 TEST(BetterMethods, StabilitySuiteAgainstTheOracle) {
   // Recorded wrong counts for march (seed 1, 2048 segments over 8 solids per family): two

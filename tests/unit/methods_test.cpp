@@ -2,6 +2,8 @@
 // applicability errors, auto's choice, several solids, anti-aliased coverage.
 #include <gtest/gtest.h>
 
+#include "tests/unit/test_device.h"
+
 #include "renderer/error.h"
 #include "renderer/render_api.h"
 #include "renderer/render_plan.h"
@@ -12,10 +14,7 @@ namespace {
 
 using nlohmann::json;
 
-RenderDevice& device() {
-  static RenderDevice d(gl::PlatformOptions{});
-  return d;
-}
+using testing::device;
 
 json paper_solid() {
   return json::parse(R"({"preset": "tetrahedron",

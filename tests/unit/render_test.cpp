@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+
+#include "tests/unit/test_device.h"
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
@@ -21,10 +23,7 @@ namespace {
 
 using nlohmann::json;
 
-RenderDevice& device() {
-  static RenderDevice d(gl::PlatformOptions{});
-  return d;
-}
+using testing::device;
 
 const char* kPaperSolid = R"({"preset": "tetrahedron",
     "points": {"A": [0,0,0], "B": [3,5,0], "C": [8,3,0], "D": [4,2,7]}})";
