@@ -31,6 +31,7 @@ struct Config {
   double delta = 1e-3;
   int max_iterations = 100;
   std::string sweep;   // which parameter this row sweeps ("" = defaults)
+  int tessellation = 32;  // tessellate: quads per face side
 };
 
 std::vector<Config> configs(bool faceted, bool quick) {
@@ -39,7 +40,12 @@ std::vector<Config> configs(bool faceted, bool quick) {
                            {"newton", "newton", 1e-3, 100, ""},
                            {"march", "march", 1e-3, 100, ""}};
   if (faceted) c.push_back({"planes", "planes", 1e-3, 100, ""});
+  // The baseline a user would reach for: the faces as N x N quads, rasterized. Flat faces
+  // are exact at N = 1; curved ones converge as 1/N².
+  c.push_back({"tessellate", "tessellate", 1e-3, 100, "", faceted ? 1 : 32});
   if (!quick) {
+    if (!faceted)
+      for (int n : {4, 8, 16, 64, 128, 256, 512}) c.push_back({"tessellate", "tessellate", 1e-3, 100, "tessellation", n});
     c.push_back({"newton-fd", "newton-fd", 1e-2, 100, "delta"});
     c.push_back({"newton-fd", "newton-fd", 1e-4, 100, "delta"});
     c.push_back({"newton-fd", "newton-fd", 1e-3, 10, "max_iterations"});
@@ -47,6 +53,14 @@ std::vector<Config> configs(bool faceted, bool quick) {
     c.push_back({"newton", "newton", 1e-3, 6, "max_iterations"});
   }
   return c;
+}
+
+// "delta=0.01", "tessellation=64", ... for the progress lines.
+std::string sweep_text(const Config& c) {
+  if (c.sweep.empty()) return "";
+  if (c.sweep == "delta") return "delta=" + std::to_string(c.delta);
+  if (c.sweep == "tessellation") return "N=" + std::to_string(c.tessellation);
+  return c.sweep + "=" + std::to_string(c.max_iterations);
 }
 
 double median(std::vector<double> v) {
@@ -61,6 +75,7 @@ json scene_with(json scene, const Config& c, int w, int h) {
   if (c.method != "null") scene["method"] = c.method;
   else scene["method"] = "newton";
   scene["method_options"] = {{"delta", c.delta}, {"max_iterations", c.max_iterations}};
+  if (c.method == "tessellate") scene["method_options"] = {{"tessellation", c.tessellation}};
   return scene;
 }
 
@@ -81,7 +96,7 @@ int main(int argc, char** argv) {
   app.add_option("--examples", examples, "directory with the scene files");
   std::vector<std::string> only_methods, only_scenes;
   bool no_accuracy = false;
-  app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march)");
+  app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march, tessellate)");
   app.add_option("--scene", only_scenes, "only these scenes (repeatable; tetrahedron, prism, cylinder-sector)");
   app.add_flag("--no-accuracy", no_accuracy, "skip the oracle comparison (timing experiments)");
   CLI11_PARSE(app, argc, argv);
@@ -148,6 +163,7 @@ int main(int argc, char** argv) {
                     {"sweep", c.sweep},
                     {"delta", c.delta},
                     {"max_iterations", c.max_iterations},
+                    {"tessellation", c.method == "tessellate" ? json(c.tessellation) : json(nullptr)},
                     {"compile_ms", first.stats.compile_ms},
                     {"render_ms", render_ms},
                     {"render_ms_min", *std::min_element(render.begin(), render.end())},
@@ -157,7 +173,7 @@ int main(int argc, char** argv) {
                     {"renderer", device.renderer()},
                     {"accuracy", accuracy}};
         std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  t_err_max %s\n", name.c_str(), w,
-                     h, c.label.c_str(), c.sweep.empty() ? "" : (c.sweep + "=" + (c.sweep == "delta" ? std::to_string(c.delta) : std::to_string(c.max_iterations))).c_str(),
+                     h, c.label.c_str(), sweep_text(c).c_str(),
                      render_ms, row["mrays_per_s"].get<double>(),
                      accuracy.is_null() ? "-" : accuracy["depth"]["t"]["max"].dump().c_str());
         rows.push_back(row);

@@ -5,7 +5,7 @@
 
 speed_vs_accuracy.png: ms/frame (1920x1080 when measured, else the largest size) against the
 max depth error |t - t_exact| from the oracle (faceted scenes), both log; one series per method,
-parameter sweeps (delta, max_iterations) drawn as lines; the null-shader floor as a dashed line.
+parameter sweeps (delta, max_iterations, tessellation N) drawn as lines; the null-shader floor as a dashed line.
 stability.png: wrong-segment rate by family x method.
 """
 import argparse
@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLORS = {"exact": "tab:gray", "newton-fd": "tab:red", "newton": "tab:blue", "planes": "tab:green", "march": "tab:purple",
-          "tessellation": "tab:orange", "null": "black"}
+          "tessellate": "tab:orange", "null": "black"}
 
 
 def speed_vs_accuracy(rows, out_path):
@@ -46,7 +46,8 @@ def speed_vs_accuracy(rows, out_path):
                 ax.plot([p[0] for p in line], [p[1] for p in line], color=color, ls=":", marker="o", ms=4,
                         label=f"{name} sweep: {sweep}")
                 for x, y, r in pts:
-                    ax.annotate(f"{sweep}={r['delta'] if sweep == 'delta' else r['max_iterations']}", (x, y),
+                    value = {"delta": r["delta"], "tessellation": r.get("tessellation")}.get(sweep, r["max_iterations"])
+                    ax.annotate(f"{'N' if sweep == 'tessellation' else sweep}={value}", (x, y),
                                 fontsize=7, xytext=(3, 3), textcoords="offset points")
         ax.set_xscale("log")
         ax.set_yscale("log")

@@ -22,7 +22,7 @@ int run_stability_command(const StabilityArgs& a) {
   for (const std::string& name : a.methods) methods.push_back(parse_method(name, "--method"));
   if (methods.empty())
     for (const MethodInfo& m : tpps::methods())
-      if (m.available && m.method != Method::Auto) methods.push_back(m.method);
+      if (m.available && m.method != Method::Auto && !m.rasterized) methods.push_back(m.method);  // segments, not images
   const Tolerance tolerance;
   RenderDevice device(backend_options(a.backend));
   const auto rows = run_stability(device, stability_families(a.seed, a.segments, a.solids), methods, tolerance);
@@ -45,7 +45,7 @@ static void register_stability(CLI::App& app, int& exit_code) {
       "offset/scaled coordinates, eye inside, ends on a face, degenerate faces, generic control)\n"
       "with each method against the exact oracle; print a markdown table.\n"
       "  tpps stability --method newton-fd -o stability.json");
-  cmd->add_option("--method", args->methods, "method(s) to test (repeatable; default: every available one)");
+  cmd->add_option("--method", args->methods, "method(s) to test (repeatable; default: every available ray method; tessellate renders images and has no segment mode)");
   cmd->add_option("-o,--output", args->output, "also write the table as JSON here");
   cmd->add_option("--seed", args->seed, "random seed of the families (default 1)");
   cmd->add_option("--segments", args->segments, "segments per family (default 2048)")->check(CLI::Range(8, 1 << 20));

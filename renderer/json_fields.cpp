@@ -46,9 +46,13 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }  // namespace
 
 std::string nearest(std::string_view word, std::initializer_list<std::string_view> candidates) {
+  return nearest(word, std::vector<std::string>(candidates.begin(), candidates.end()));
+}
+
+std::string nearest(std::string_view word, const std::vector<std::string>& candidates) {
   std::string best;
   std::size_t best_d = 3;
-  for (std::string_view c : candidates) {
+  for (const std::string& c : candidates) {
     std::size_t d = edit_distance(word, c);
     if (d < best_d) best_d = d, best = std::string(c);
   }

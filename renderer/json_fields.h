@@ -4,6 +4,7 @@
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -36,6 +37,7 @@ glm::dvec4 vec4(const json& value, const std::string& path, double lo, double hi
 
 /// The closest candidate within edit distance 2 (for "did you mean"), or empty.
 std::string nearest(std::string_view word, std::initializer_list<std::string_view> candidates);
+std::string nearest(std::string_view word, const std::vector<std::string>& candidates);
 
 /// Largest coordinate magnitude accepted anywhere (keeps float32 on the GPU meaningful).
 inline constexpr double kMaxCoordinate = 1e15;

@@ -8,16 +8,18 @@ namespace tpps {
 
 const std::vector<MethodInfo>& methods() {
   static const std::vector<MethodInfo> table = {
-      {Method::Auto, "auto", "", {}, true, "picks the best available method for the scene"},
+      {Method::Auto, "auto", "", {}, true, "picks the best available method for the scene", false},
       {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", {}, true,
-       "the paper's method: six face systems, Newton with a finite-difference Jacobian"},
+       "the paper's method: six face systems, Newton with a finite-difference Jacobian", false},
       {Method::Newton, "newton", "method_newton.glsl", {"solve_face.glsl"}, true,
-       "Newton with the analytic Jacobian and watertight face borders"},
+       "Newton with the analytic Jacobian and watertight face borders", false},
       {Method::Planes, "planes", "method_planes.glsl", {}, true,
-       "closed-form clipping against face planes (convex faceted solids)"},
+       "closed-form clipping against face planes (convex faceted solids)", false},
       {Method::March, "march", "method_march.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
-       "robust marching with bisection (curvilinear, non-convex; all intervals)"},
-      {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)"},
+       "robust marching with bisection (curvilinear, non-convex; all intervals)", false},
+      {Method::Tessellate, "tessellate", "method_tessellate.glsl", {}, true,
+       "baseline: faces cut into N x N quads (method_options.tessellation), rasterized with a depth test", true},
+      {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)", false},
   };
   return table;
 }

@@ -7,7 +7,7 @@
 
 namespace tpps {
 
-enum class Method { Auto, NewtonFd, Newton, Planes, March, Exact };
+enum class Method { Auto, NewtonFd, Newton, Planes, March, Exact, Tessellate };
 
 struct MethodInfo {
   Method method;
@@ -16,6 +16,10 @@ struct MethodInfo {
   std::vector<std::string> shader_includes;  // shared shaders/ files placed before it
   bool available;           // false: named in the schema, not built yet
   std::string summary;      // one line for --help and errors
+  /// Rasterizes tessellated faces (its shader_file is a whole fragment stage with its own
+  /// main, drawn over shaders/tessellate.vert.glsl) instead of tracing one segment per
+  /// fragment: camera images only, no intersect.
+  bool rasterized = false;
 };
 
 /// Every method, in documentation order.

@@ -133,7 +133,9 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
     throw UserError("solids", "the weight expressions generate " + std::to_string(plan.fragment_source.size() >> 10) +
                                   " KiB of GLSL (limit " + std::to_string(kMaxProgramBytes >> 10) +
                                   " KiB); simplify them", "not_renderable");
-  plan.vertex_source = vertex_program();
+  plan.vertex_source = vertex_program(solids, method, prog.features);
+  plan.rasterized = method_info(method).rasterized;
+  plan.instances = plan.rasterized ? static_cast<int>(solids.size()) : 1;
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
   plan.uniforms.insert(plan.uniforms.end(), prog.uniforms.begin(), prog.uniforms.end());
 }
@@ -171,6 +173,11 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
       scene.light.direction.value_or(cam.forward + 0.45 * cam.right - 0.6 * cam.up));
   u.push_back(floats("u_light_dir", 3, vec3f(light)));
   add_method_uniforms(scene.method_options, u);
+  if (plan.rasterized) {
+    const int n = scene.method_options.tessellation;
+    u.push_back(ints("u_tessellation", 1, {n}));
+    plan.vertex_count = 36 * n * n;  // 6 faces x N² quads x 2 triangles x 3 corners
+  }
   return plan;
 }
 
@@ -178,6 +185,9 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
   RenderPlan plan;
   const std::vector<Solid> solids{request.solid};
   const Method method = resolve_method(request.method, solids);
+  if (method_info(method).rasterized)
+    throw UserError("method", to_string(method) + " rasterizes camera images and cannot trace given segments",
+                    "not_renderable");
   ShaderFeatures variant;
   variant.segment_mode = true;
   variant.want_normal = false;

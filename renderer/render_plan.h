@@ -43,6 +43,10 @@ struct RenderPlan {
   unsigned outputs = kOutAll;
   int tile_size = 256;  // the render may stop between tiles
   Method method = Method::NewtonFd;
+  /// Ray methods draw one full-viewport triangle per tile; a rasterized method (tessellate)
+  /// draws `vertex_count` vertices for each of `instances` solids, in two depth passes.
+  bool rasterized = false;
+  int vertex_count = 3, instances = 1;
 };
 
 /// Plan for an image of `scene`; `outputs` selects the channels to read back.

@@ -54,6 +54,7 @@ struct MethodOptions {
   double delta = 1e-3;
   int max_iterations = 100;
   int steps = 64;  // march: samples along the segment inside the solid's bounds
+  int tessellation = 32;  // tessellate: each face cut into N x N quads (2 N² triangles)
 };
 
 struct Light {

@@ -35,7 +35,9 @@ Method parse_method(const json& value, const std::string& path) {
                                 available_method_names() + ")", "not_renderable");
     return m.method;
   }
-  std::string hint = nearest(name, {"auto", "newton-fd", "newton", "planes", "march", "exact"});
+  std::vector<std::string> names;
+  for (const MethodInfo& m : methods()) names.push_back(m.name);
+  std::string hint = nearest(name, names);
   throw UserError(path, "unknown method '" + name + "'" +
                             (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
                             " (available: " + available_method_names() + ")");
@@ -169,13 +171,28 @@ Solid parse_solid(const json& value, const std::string& path, std::size_t index)
 namespace {
 
 MethodOptions parse_method_options(const json& value, const std::string& path) {
-  require_object(value, path, {"delta", "max_iterations", "steps"});
+  require_object(value, path, {"delta", "max_iterations", "steps", "tessellation"});
   MethodOptions o;
   if (value.contains("delta")) o.delta = number(value["delta"], join(path, "delta"), 1e-12, 0.5);
   if (value.contains("max_iterations"))
     o.max_iterations = static_cast<int>(integer(value["max_iterations"], join(path, "max_iterations"), 1, kMaxIterations));
   if (value.contains("steps")) o.steps = static_cast<int>(integer(value["steps"], join(path, "steps"), 2, 4096));
+  if (value.contains("tessellation"))
+    o.tessellation = static_cast<int>(integer(value["tessellation"], join(path, "tessellation"), 1, kMaxTessellation));
   return o;
+}
+
+// tessellate draws 12 N² triangles per solid: bounded before any GL work.
+void check_tessellation_budget(const Scene& scene) {
+  const long long n = scene.method_options.tessellation;
+  const long long triangles = 12 * n * n * static_cast<long long>(scene.solids.size());
+  if (scene.method == Method::Tessellate && triangles > kMaxTessellationTriangles)
+    throw UserError("method_options.tessellation",
+                    std::to_string(n) + " gives " + std::to_string(triangles) + " triangles for " +
+                        std::to_string(scene.solids.size()) + " solid(s) (limit " +
+                        std::to_string(kMaxTessellationTriangles) + "); use a smaller N");
+  if (scene.method == Method::Tessellate && scene.image.samples != 1)
+    throw UserError("image.samples", "tessellate rasterizes one sample per pixel; use 1 (or a ray method)");
 }
 
 CameraRequest parse_camera(const json& value, const std::string& path) {
@@ -257,6 +274,7 @@ Scene parse_scene(const json& request) {
   if (request.contains("image")) scene.image = parse_image(request["image"], "image");
   if (request.contains("method")) scene.method = parse_method(request["method"], "method");
   if (request.contains("method_options")) scene.method_options = parse_method_options(request["method_options"], "method_options");
+  check_tessellation_budget(scene);
   if (request.contains("light")) {
     require_object(request["light"], "light", {"direction"});
     if (request["light"].contains("direction")) {
@@ -289,6 +307,10 @@ IntersectRequest parse_intersect_request(const json& request) {
     r.segments.push_back(s);
   }
   if (request.contains("method")) r.method = parse_method(request["method"], "method");
+  if (method_info(r.method).rasterized)
+    throw UserError("method", "'" + to_string(r.method) +
+                                  "' rasterizes camera images and cannot trace given segments; use a ray method (auto, newton, planes, march, ...)",
+                    "not_renderable");
   if (request.contains("method_options")) r.method_options = parse_method_options(request["method_options"], "method_options");
   return r;
 }

@@ -15,6 +15,8 @@ inline constexpr int kMaxPointsPerSolid = 32;
 inline constexpr int kMaxImageSide = 8192;
 inline constexpr long long kMaxPixels = 1LL << 24;
 inline constexpr int kMaxIterations = 10000;
+inline constexpr int kMaxTessellation = 1024;                 // quads per face side
+inline constexpr long long kMaxTessellationTriangles = 1LL << 23;  // over all solids
 inline constexpr std::size_t kMaxSegments = 1u << 20;
 /// All weight expressions of a request together (each is also ≤ 4 KiB): bounds the CPU
 /// checks and the GLSL compile, which grow with the expressions, before any work.

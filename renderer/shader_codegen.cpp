@@ -51,7 +51,7 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   for (const Solid& s : solids) total_points += s.points.size();
   const std::string ns = std::to_string(solids.size());
   std::string out;
-  out += "// tpps fragment program, part 2 of 4: generated from the scene's solids.\n";
+  out += "// tpps program, generated part: from the scene's solids.\n";
   auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
   out += "// Program variant (what this draw needs; not numbers, so camera and points stay uniforms).\n";
   out += "const bool SEGMENT_MODE = " + flag(features.segment_mode) + ";\n";
@@ -132,12 +132,18 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
 
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
                                       const ShaderFeatures& features) {
-  std::string program = shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features);
+  std::string program = shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features) +
+                        shader_file("face_param.glsl") + "\n" + shader_file("pixel_ray.glsl") + "\n";
   for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
-  return program + shader_file(method_file(method)) + "\n" + shader_file("main.glsl");
+  program += shader_file(method_file(method)) + "\n";
+  return method_info(method).rasterized ? program : program + shader_file("main.glsl");
 }
 
-std::string vertex_program() { return shader_file("fullscreen.vert.glsl"); }
+std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features) {
+  if (!method_info(method).rasterized) return shader_file("fullscreen.vert.glsl");
+  return "#version 450 core\n" + generate_solids_glsl(solids, features) + shader_file("face_param.glsl") + "\n" +
+         shader_file("tessellate.vert.glsl");
+}
 
 std::uint64_t source_hash(const std::string& source) {
   std::uint64_t h = 1469598103934665603ull;

@@ -38,8 +38,9 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
                                       const ShaderFeatures& features);
 
-/// The vertex program (a full-viewport triangle).
-std::string vertex_program();
+/// The vertex program: a full-viewport triangle for the ray methods; for a rasterized
+/// method (tessellate) the generated solids and the tessellating vertex stage.
+std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features);
 
 /// 64-bit FNV-1a of a program's source: the program-cache key.
 std::uint64_t source_hash(const std::string& source);

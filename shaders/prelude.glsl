@@ -1,7 +1,8 @@
 #version 450 core
 // tpps fragment program, part 1 of 4: the interface every method shares.
-// Assembled as prelude + generated part (program variant constants, solids) + one method
-// (+ its shared files) + main (renderer/shader_codegen.cpp).
+// Assembled as prelude + generated part (program variant constants, solids) + face_param +
+// pixel_ray + one method (+ its shared files) + main (renderer/shader_codegen.cpp); a
+// rasterized method (tessellate) brings its own main.
 // A method file defines:
 //   Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span)   span: t range inside the
 //       solid's bounds (0..1 where the method has no bounds)
@@ -84,15 +85,6 @@ void hit_add_interval(inout Hit h, float a, float b, int face_a, int face_b, vec
   h.t_out = b;
   h.face_out = face_b;
   h.uvw_out = uvw_b;
-}
-
-// The (u, v, w) of face `face` at free parameters xy (u=const: x=v, y=w; v=const: x=u, y=w;
-// w=const: x=u, y=v), as in the paper.
-vec3 face_uvw(int face, vec2 xy) {
-  float c = float(face & 1);
-  if (face < 2) return vec3(c, xy.x, xy.y);
-  if (face < 4) return vec3(xy.x, c, xy.y);
-  return vec3(xy.x, xy.y, c);
 }
 
 // The two columns of dM (dM/du, dM/dv, dM/dw) that belong to the free parameters of `face`.

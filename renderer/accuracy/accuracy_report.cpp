@@ -60,13 +60,10 @@ AccuracyReport run_accuracy(RenderDevice& device, const Scene& scene, const Accu
   for (std::size_t i = 0; i < scene.solids.size(); ++i)
     polytopes.push_back(solid_polytope(scene.solids[i], "solids[" + std::to_string(i) + "]"));
 
-  const ResolvedCamera cam = resolve_camera(scene);
-  std::vector<Segment> segments;
-  segments.reserve(static_cast<std::size_t>(r.width) * r.height);
-  for (int y = 0; y < r.height; ++y)
-    for (int x = 0; x < r.width; ++x) segments.push_back(float_rounded(pixel_segment(cam, x, y)));
-  const auto mine = trace_segments(device, scene.solids, segments, r.method, scene.method_options);
-  const auto ref = trace_segments(device, scene.solids, segments, r.against, scene.method_options);
+  const PixelTrace traced = trace_pixels(device, scene, r.method);
+  const std::vector<Segment>& segments = traced.segments;
+  const auto& mine = traced.hits;
+  const auto ref = trace_pixels(device, scene, r.against).hits;
   const Frame normals = render_normals(device, scene, r.method);
   const Frame ref_normals = render_normals(device, scene, r.against);
 

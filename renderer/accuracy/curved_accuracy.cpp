@@ -17,11 +17,9 @@ CurvedAccuracy run_curved_accuracy(RenderDevice& device, const Scene& scene, Met
   r.method = resolve_method(method, scene.solids);
   r.width = scene.image.width;
   r.height = scene.image.height;
-  const ResolvedCamera cam = resolve_camera(scene);
-  std::vector<Segment> segments;
-  for (int y = 0; y < r.height; ++y)
-    for (int x = 0; x < r.width; ++x) segments.push_back(float_rounded(pixel_segment(cam, x, y)));
-  const auto mine = trace_segments(device, scene.solids, segments, r.method, scene.method_options);
+  const PixelTrace traced = trace_pixels(device, scene, r.method);
+  const std::vector<Segment>& segments = traced.segments;
+  const auto& mine = traced.hits;
   const auto ref = reference_intersect_scene(scene.solids, segments);
   double size = 0.0;
   for (const Solid& s : scene.solids) {

@@ -1,6 +1,8 @@
 #include "renderer/accuracy/trace.h"
 
+#include "renderer/camera.h"
 #include "renderer/render_api.h"
+#include "renderer/render_plan.h"
 
 namespace tpps {
 
@@ -29,6 +31,25 @@ std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<S
     }
   }
   return best;
+}
+
+PixelTrace trace_pixels(RenderDevice& device, const Scene& scene, Method method) {
+  PixelTrace out;
+  const ResolvedCamera cam = resolve_camera(scene);
+  out.segments.reserve(static_cast<std::size_t>(cam.width) * cam.height);
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) out.segments.push_back(float_rounded(pixel_segment(cam, x, y)));
+  method = resolve_method(method, scene.solids);
+  if (!method_info(method).rasterized) {
+    out.hits = trace_segments(device, scene.solids, out.segments, method, scene.method_options);
+    return out;
+  }
+  Scene one = scene;
+  one.method = method;
+  const Frame frame = device.draw(plan_render(one, kOutDepth | kOutNormal | kOutEntry | kOutExit)).frame;
+  out.hits.reserve(out.segments.size());
+  for (std::size_t i = 0; i < out.segments.size(); ++i) out.hits.push_back(hit_from_frame(frame, i));
+  return out;
 }
 
 }  // namespace tpps

@@ -16,6 +16,15 @@ std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<S
                                        const std::vector<Segment>& segments, Method method,
                                        const MethodOptions& options);
 
+/// The pixel rays of `scene` (camera.h pixel_segment, float-rounded) and each one's answer
+/// from `method`: traced in segment mode, or for a rasterized method (tessellate) read from
+/// the rendered image (its fragments compute the same rays in float on the GPU).
+struct PixelTrace {
+  std::vector<Segment> segments;  // row 0 at the top
+  std::vector<SegmentHit> hits;
+};
+PixelTrace trace_pixels(RenderDevice& device, const Scene& scene, Method method);
+
 /// The segment as the GPU receives it: endpoints rounded to float.
 Segment float_rounded(const Segment& segment);
 

@@ -1,7 +1,9 @@
 #include "renderer/gl/driver.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
+#include <limits>
 
 #include "renderer/error.h"
 #include "renderer/gl/glsl_validate.h"
@@ -32,7 +34,10 @@ Driver::Driver(std::unique_ptr<Platform> platform)
 
 Driver::~Driver() {
   for (auto& [key, program] : programs_) gl_.DeleteProgram(program);
-  if (target_w_) gl_.DeleteTextures(kTargets, targets_);
+  if (target_w_) {
+    gl_.DeleteTextures(kTargets, targets_);
+    gl_.DeleteTextures(1, &depth_target_);
+  }
   if (segment_textures_[0]) gl_.DeleteTextures(2, segment_textures_);
   gl_.DeleteQueries(2, queries_);
   gl_.DeleteFramebuffers(1, &fbo_);
@@ -109,8 +114,12 @@ GLuint Driver::program_for(const RenderPlan& plan, DrawStats& stats) {
 
 void Driver::ensure_targets(int width, int height) {
   if (width == target_w_ && height == target_h_) return;
-  if (target_w_) gl_.DeleteTextures(kTargets, targets_);
+  if (target_w_) {
+    gl_.DeleteTextures(kTargets, targets_);
+    gl_.DeleteTextures(1, &depth_target_);
+  }
   gl_.GenTextures(kTargets, targets_);
+  gl_.GenTextures(1, &depth_target_);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
   for (int i = 0; i < kTargets; ++i) {
     gl_.BindTexture(GL_TEXTURE_2D, targets_[i]);
@@ -119,12 +128,18 @@ void Driver::ensure_targets(int width, int height) {
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, targets_[i], 0);
   }
+  gl_.BindTexture(GL_TEXTURE_2D, depth_target_);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, width, height, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_target_, 0);
   GLenum buffers[kTargets];
   for (int i = 0; i < kTargets; ++i) buffers[i] = GL_COLOR_ATTACHMENT0 + i;
   gl_.DrawBuffers(kTargets, buffers);
   GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
     gl_.DeleteTextures(kTargets, targets_);
+    gl_.DeleteTextures(1, &depth_target_);
     target_w_ = target_h_ = 0;
     throw InternalError("float render targets " + std::to_string(width) + "x" +
                         std::to_string(height) + " are not supported (framebuffer incomplete)");
@@ -179,6 +194,85 @@ void Driver::set_uniforms(GLuint program, const RenderPlan& plan) {
   check("setting uniforms");
 }
 
+std::uint64_t Driver::timed(const std::function<void()>& commands) {
+  // Timestamps around the commands (llvmpipe 22.3 reports GL_TIME_ELAPSED as a timestamp).
+  gl_.QueryCounter(queries_[0], GL_TIMESTAMP);
+  commands();
+  gl_.QueryCounter(queries_[1], GL_TIMESTAMP);
+  GLuint64 t0 = 0, t1 = 0;
+  gl_.GetQueryObjectui64v(queries_[1], GL_QUERY_RESULT, &t1);  // waits: the commands are done
+  gl_.GetQueryObjectui64v(queries_[0], GL_QUERY_RESULT, &t0);
+  return t1 > t0 ? t1 - t0 : 0;
+}
+
+std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) {
+  gl_.Enable(GL_SCISSOR_TEST);
+  std::uint64_t gpu_ns = 0;
+  const int tile = std::max(16, plan.tile_size);
+  for (int y = 0; y < plan.height; y += tile) {
+    for (int x = 0; x < plan.width; x += tile) {
+      if (stop.cancel && stop.cancel->load()) {
+        gl_.Disable(GL_SCISSOR_TEST);
+        throw DrawCancelled(false);
+      }
+      if (stop.deadline && Clock::now() > *stop.deadline) {
+        gl_.Disable(GL_SCISSOR_TEST);
+        throw DrawCancelled(true);
+      }
+      gl_.Scissor(x, y, std::min(tile, plan.width - x), std::min(tile, plan.height - y));
+      gpu_ns += timed([&] { gl_.DrawArrays(GL_TRIANGLES, 0, 3); });
+    }
+  }
+  gl_.Disable(GL_SCISSOR_TEST);
+  return gpu_ns;
+}
+
+namespace {
+// The plan's u_background (transparent black when it has none).
+std::array<float, 4> background_of(const RenderPlan& plan) {
+  for (const UniformValue& u : plan.uniforms)
+    if (u.name == "u_background" && u.floats.size() == 4) return {u.floats[0], u.floats[1], u.floats[2], u.floats[3]};
+  return {0, 0, 0, 0};
+}
+}  // namespace
+
+std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& stop) {
+  // What a miss leaves in each target (main.glsl writes the same for rays that miss).
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::array<float, 4> bg = background_of(plan);
+  const float clear[kTargets][4] = {
+      {bg[0], bg[1], bg[2], bg[3]},
+      {inf, -1, -1, -1}, {0, 0, 0, 0}, {0, 0, 0, -1}, {0, 0, 0, -1}, {-1, -1, -1, -1}, {-1, -1, -1, 0}};
+  for (int i = 0; i < kTargets; ++i) gl_.ClearBufferfv(GL_COLOR, i, clear[i]);
+  // Channels each pass may write: the nearest surface everything but the exit; the farthest
+  // only the exit (target 4), t_out (target 1 .z) and the first interval's end (target 5 .x).
+  const bool exit_pass[kTargets][4] = {{false, false, false, false}, {false, false, true, false},
+                                       {false, false, false, false}, {false, false, false, false},
+                                       {true, true, true, true},     {true, false, false, false},
+                                       {false, false, false, false}};
+  gl_.Enable(GL_DEPTH_TEST);
+  gl_.DepthMask(GL_TRUE);
+  std::uint64_t gpu_ns = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (stop.cancel && stop.cancel->load()) break;
+    if (stop.deadline && Clock::now() > *stop.deadline) break;
+    const float far_depth = pass == 0 ? 1.0f : 0.0f;
+    gl_.ClearBufferfv(GL_DEPTH, 0, &far_depth);
+    gl_.DepthFunc(pass == 0 ? GL_LESS : GL_GREATER);
+    for (int i = 0; i < kTargets; ++i) {
+      const bool* m = exit_pass[i];
+      if (pass == 0) gl_.ColorMaski(i, i != 4, i != 4, i != 4, i != 4);
+      else gl_.ColorMaski(i, m[0], m[1], m[2], m[3]);
+    }
+    gpu_ns += timed([&] { gl_.DrawArraysInstanced(GL_TRIANGLES, 0, plan.vertex_count, plan.instances); });
+  }
+  for (int i = 0; i < kTargets; ++i) gl_.ColorMaski(i, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl_.Disable(GL_DEPTH_TEST);
+  if (stop.cancel && stop.cancel->load()) throw DrawCancelled(false);
+  if (stop.deadline && Clock::now() > *stop.deadline) throw DrawCancelled(true);
+  return gpu_ns;
+}
+
 Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& stats) {
   stats.renderer = renderer_;
   stats.backend = to_string(platform_->kind());
@@ -198,30 +292,11 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   }
   gl_.BindVertexArray(vao_);
   gl_.Viewport(0, 0, plan.width, plan.height);
-  gl_.Enable(GL_SCISSOR_TEST);
-
   const auto start = Clock::now();
-  std::uint64_t gpu_ns_total = 0;
-  const int tile = std::max(16, plan.tile_size);
-  for (int y = 0; y < plan.height; y += tile) {
-    for (int x = 0; x < plan.width; x += tile) {
-      if (stop.cancel && stop.cancel->load()) throw DrawCancelled(false);
-      if (stop.deadline && Clock::now() > *stop.deadline) throw DrawCancelled(true);
-      gl_.Scissor(x, y, std::min(tile, plan.width - x), std::min(tile, plan.height - y));
-      // Timestamps around each tile (llvmpipe 22.3 reports GL_TIME_ELAPSED as a timestamp).
-      gl_.QueryCounter(queries_[0], GL_TIMESTAMP);
-      gl_.DrawArrays(GL_TRIANGLES, 0, 3);
-      gl_.QueryCounter(queries_[1], GL_TIMESTAMP);
-      GLuint64 t0 = 0, t1 = 0;
-      gl_.GetQueryObjectui64v(queries_[1], GL_QUERY_RESULT, &t1);  // waits: the tile is done
-      gl_.GetQueryObjectui64v(queries_[0], GL_QUERY_RESULT, &t0);
-      if (t1 > t0) gpu_ns_total += t1 - t0;
-    }
-  }
-  gl_.Disable(GL_SCISSOR_TEST);
+  const std::uint64_t gpu_ns = plan.rasterized ? draw_rasterized(plan, stop) : draw_tiles(plan, stop);
   gl_.Finish();
   stats.render_ms = ms_since(start);
-  stats.gpu_ms = static_cast<double>(gpu_ns_total) / 1e6;
+  stats.gpu_ms = static_cast<double>(gpu_ns) / 1e6;
   check("drawing");
 
   const auto read_start = Clock::now();

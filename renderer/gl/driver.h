@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -57,6 +58,9 @@ class Driver {
   void upload_segments(const RenderPlan& plan);
   void set_uniforms(GLuint program, const RenderPlan& plan);
   void check(const char* what);
+  std::uint64_t draw_tiles(const RenderPlan& plan, const StopToken& stop);
+  std::uint64_t draw_rasterized(const RenderPlan& plan, const StopToken& stop);
+  std::uint64_t timed(const std::function<void()>& commands);
 
   std::unique_ptr<Platform> platform_;
   GlApi gl_;
@@ -66,6 +70,7 @@ class Driver {
   GLuint queries_[2] = {};
   static constexpr int kTargets = 7;
   GLuint targets_[kTargets] = {};
+  GLuint depth_target_ = 0;  // 32-bit float depth: the ray parameter t (rasterized methods)
   GLuint segment_textures_[2] = {};
   int target_w_ = 0, target_h_ = 0;
 };

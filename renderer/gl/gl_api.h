@@ -36,7 +36,10 @@ class Platform;
   X(PFNGLREADPIXELSPROC, ReadPixels) X(PFNGLPIXELSTOREIPROC, PixelStorei)                    \
   X(PFNGLGENQUERIESPROC, GenQueries) X(PFNGLDELETEQUERIESPROC, DeleteQueries)                \
   X(PFNGLBEGINQUERYPROC, BeginQuery) X(PFNGLENDQUERYPROC, EndQuery)                          \
-  X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v) X(PFNGLQUERYCOUNTERPROC, QueryCounter)
+  X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v) X(PFNGLQUERYCOUNTERPROC, QueryCounter)  \
+  X(PFNGLDEPTHFUNCPROC, DepthFunc) X(PFNGLDEPTHMASKPROC, DepthMask)                          \
+  X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv) X(PFNGLCOLORMASKIPROC, ColorMaski)                \
+  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)
 
 /// Function table for one context. Members are named like GL without the `gl` prefix.
 struct GlApi {

@@ -8,6 +8,7 @@
 
 #include "tests/unit/test_device.h"
 
+#include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
 #include "renderer/accuracy/stability_families.h"
 #include "renderer/scene_json.h"
@@ -57,6 +58,42 @@ TEST(BetterMethods, CurvedSolidsAgreeWithTheCpuReference) {
       EXPECT_EQ(r.depth_off, 0);
       EXPECT_LE(r.t_error.max, 1e-5);
     }
+  }
+}
+
+TEST(BetterMethods, TessellationBaselineConvergesAsOneOverNSquared) {
+  // The baseline of the speed-versus-accuracy chart: flat faces are exact at N = 1 (against
+  // the exact oracle); on a curved face the chord error falls as 1/N², so 4x the quads per
+  // side must cut the largest depth error by well over 8x (16x in the limit).
+  {
+    std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/tetrahedron.json");
+    nlohmann::json scene = nlohmann::json::parse(in);
+    scene["image"] = {{"width", 96}, {"height", 72}};
+    scene["method"] = "tessellate";
+    scene["method_options"] = {{"tessellation", 1}};
+    AccuracyOptions options;
+    options.method = Method::Tessellate;
+    const AccuracyReport r = run_accuracy(device(), parse_scene(scene), options);
+    EXPECT_GT(r.hits_reference, 400);
+    EXPECT_EQ(r.tally.wrong, 0);
+    EXPECT_LE(r.t_error.max, 1e-5);
+  }
+  std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/cylinder-sector.json");
+  nlohmann::json scene = nlohmann::json::parse(in);
+  scene["image"] = {{"width", 96}, {"height", 72}};
+  scene["method"] = "tessellate";
+  double previous = 0.0;
+  for (int n : {4, 16, 64}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    scene["method_options"] = {{"tessellation", n}};
+    const CurvedAccuracy r = run_curved_accuracy(device(), parse_scene(scene), Method::Tessellate);
+    EXPECT_GT(r.hits_reference, 400);
+    EXPECT_LE(r.holes + r.spurious, r.hits_reference / 50);  // silhouette pixels of the chords
+    EXPECT_GT(r.t_error.max, 1e-7);                          // a chord is not the arc
+    if (previous > 0.0) {
+      EXPECT_LT(r.t_error.max, previous / 8.0);
+    }
+    previous = r.t_error.max;
   }
 }
 

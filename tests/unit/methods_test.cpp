@@ -100,7 +100,7 @@ json two_cubes(const std::string& method, int samples) {
 }
 
 TEST(Methods, NearestSolidWins) {
-  for (const char* method : {"newton-fd", "newton", "planes", "march"}) {
+  for (const char* method : {"newton-fd", "newton", "planes", "march", "tessellate"}) {
     DrawResult r = device().draw(plan_render(parse_scene(two_cubes(method, 1)), kOutAll));
     // Pixel column at x ≈ 0.75 (both cubes): the upper one (solid 1, top at z = 2) is nearer.
     const int centre = 32 * 64 + 32;
@@ -111,6 +111,56 @@ TEST(Methods, NearestSolidWins) {
     EXPECT_EQ(static_cast<int>(r.frame.depth[4 * left + 3]), 0) << method;
     EXPECT_NEAR(r.frame.depth[4 * left], 9.0, 1e-3) << method;
   }
+}
+
+TEST(Methods, TessellateMatchesPlanesOnAFacetedSolid) {
+  // Flat faces are exact at any N: the rasterized baseline must see the same surface through
+  // the same pixel rays (entry and exit), apart from silhouette pixels.
+  json scene = {{"solids", {paper_solid()}}, {"image", {{"width", 80}, {"height", 60}}}, {"method", "planes"}};
+  DrawResult planes = device().draw(plan_render(parse_scene(scene), kOutDepth | kOutEntry | kOutExit));
+  scene["method"] = "tessellate";
+  scene["method_options"] = {{"tessellation", 3}};
+  DrawResult tess = device().draw(plan_render(parse_scene(scene), kOutDepth | kOutEntry | kOutExit));
+  int both = 0, differ = 0;
+  for (int i = 0; i < 80 * 60; ++i) {
+    const SegmentHit a = hit_from_frame(planes.frame, i), b = hit_from_frame(tess.frame, i);
+    if (a.hit != b.hit) {
+      ++differ;
+      continue;
+    }
+    if (!a.hit) continue;
+    ++both;
+    EXPECT_NEAR(a.t_in, b.t_in, 1e-5) << i;
+    EXPECT_NEAR(a.t_out, b.t_out, 1e-5) << i;
+    EXPECT_EQ(a.face_in, b.face_in) << i;
+  }
+  EXPECT_GT(both, 250);
+  EXPECT_LE(differ, 4);  // pixel centres exactly on the silhouette
+}
+
+TEST(Methods, TessellateIsForImagesOnly) {
+  try {
+    run(paper_solid(), {{{0, 0, 0}, {1, 1, 1}}}, "tessellate");
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.path(), "method");
+    EXPECT_NE(e.message().find("rasterizes"), std::string::npos) << e.what();
+  }
+  json scene = {{"solids", {paper_solid()}}, {"method", "tessellate"}, {"image", {{"samples", 4}}}};
+  EXPECT_THROW(
+      try { parse_scene(scene); } catch (const UserError& e) {
+        EXPECT_EQ(e.path(), "image.samples");
+        throw;
+      },
+      UserError);
+  scene["image"]["samples"] = 1;
+  scene["method_options"] = {{"tessellation", 1000}};  // 12 M triangles: refused before any GL work
+  EXPECT_THROW(
+      try { parse_scene(scene); } catch (const UserError& e) {
+        EXPECT_EQ(e.path(), "method_options.tessellation");
+        throw;
+      },
+      UserError);
 }
 
 TEST(Methods, SamplesGiveFractionalCoverageAtEdges) {
