@@ -21,6 +21,7 @@ void main() {
 }
 )";
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
+  plan.tile_size = 1 << 14;  // the floor: one tile, no waiting between tiles
   return plan;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The cost floor: a plan with the same targets, tiles and read-back as a real one, whose
-// fragment program only writes constants.
+// The cost floor: a plan with the same targets and read-back as a real one, drawn as one
+// tile, whose fragment program only writes constants.
 #include "renderer/render_plan.h"
 
 namespace tpps::bench {

@@ -125,6 +125,16 @@ void add_method_uniforms(const MethodOptions& o, std::vector<UniformValue>& out)
   out.push_back(ints("u_march_steps", 1, {o.steps}));
 }
 
+// Tiles of roughly equal cost (tens of ms on llvmpipe at most): a cheap method's frame
+// splits into fewer, so less time goes to waiting between tiles.
+int tile_size_for(Method method) {
+  switch (method) {
+    case Method::Planes: return 2048;
+    case Method::Newton: return 512;
+    default: return 256;
+  }
+}
+
 void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog) {
   plan.method = method;
   plan.fragment_source = assemble_fragment_program(solids, method, prog.features);
@@ -156,6 +166,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   set_program(plan, scene.solids, method, prog);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
+  plan.tile_size = tile_size_for(method) / variant.samples_per_axis;
   plan.outputs = outputs;
   plan.flip_rows = true;
   auto& u = plan.uniforms;

@@ -41,7 +41,9 @@ struct RenderPlan {
   std::vector<float> segment_p, segment_q;
   bool flip_rows = true;  // images: row 0 at the top; intersect mode keeps GL order
   unsigned outputs = kOutAll;
-  int tile_size = 256;  // the render may stop between tiles
+  /// The render may stop between tiles (cancel, deadline); each tile also waits for the
+  /// GPU, so cheap methods get larger tiles (plan_render picks by method).
+  int tile_size = 256;
   Method method = Method::NewtonFd;
   /// Ray methods draw one full-viewport triangle per tile; a rasterized method (tessellate)
   /// draws `vertex_count` vertices for each of `instances` solids, in two depth passes.

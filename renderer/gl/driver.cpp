@@ -28,7 +28,7 @@ Driver::Driver(std::unique_ptr<Platform> platform)
   version_ = str(GL_VERSION);
   gl_.GenVertexArrays(1, &vao_);
   gl_.GenFramebuffers(1, &fbo_);
-  gl_.GenQueries(2, queries_);
+  gl_.GenQueries(4, queries_);
   check("creating driver objects");
 }
 
@@ -39,7 +39,7 @@ Driver::~Driver() {
     gl_.DeleteTextures(1, &depth_target_);
   }
   if (segment_textures_[0]) gl_.DeleteTextures(2, segment_textures_);
-  gl_.DeleteQueries(2, queries_);
+  gl_.DeleteQueries(4, queries_);
   gl_.DeleteFramebuffers(1, &fbo_);
   gl_.DeleteVertexArrays(1, &vao_);
 }
@@ -194,36 +194,52 @@ void Driver::set_uniforms(GLuint program, const RenderPlan& plan) {
   check("setting uniforms");
 }
 
+std::uint64_t Driver::elapsed_ns(const GLuint* pair) {
+  GLuint64 t0 = 0, t1 = 0;
+  gl_.GetQueryObjectui64v(pair[1], GL_QUERY_RESULT, &t1);  // waits: the commands are done
+  gl_.GetQueryObjectui64v(pair[0], GL_QUERY_RESULT, &t0);
+  return t1 > t0 ? t1 - t0 : 0;
+}
+
 std::uint64_t Driver::timed(const std::function<void()>& commands) {
   // Timestamps around the commands (llvmpipe 22.3 reports GL_TIME_ELAPSED as a timestamp).
   gl_.QueryCounter(queries_[0], GL_TIMESTAMP);
   commands();
   gl_.QueryCounter(queries_[1], GL_TIMESTAMP);
-  GLuint64 t0 = 0, t1 = 0;
-  gl_.GetQueryObjectui64v(queries_[1], GL_QUERY_RESULT, &t1);  // waits: the commands are done
-  gl_.GetQueryObjectui64v(queries_[0], GL_QUERY_RESULT, &t0);
-  return t1 > t0 ? t1 - t0 : 0;
+  return elapsed_ns(queries_);
 }
 
 std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) {
+  // Two tiles in flight: tile k is queued and flushed before the wait for tile k-1, so the
+  // GPU (llvmpipe's threads) does not idle while the CPU checks the stop token. A stop
+  // throws after the tile in flight; at most one more tile runs than was needed.
   gl_.Enable(GL_SCISSOR_TEST);
   std::uint64_t gpu_ns = 0;
   const int tile = std::max(16, plan.tile_size);
+  int issued = 0;
+  auto finish = [&](bool wait_last) {
+    if (issued > 0 && wait_last) gpu_ns += elapsed_ns(&queries_[2 * ((issued - 1) % 2)]);
+    gl_.Disable(GL_SCISSOR_TEST);
+  };
   for (int y = 0; y < plan.height; y += tile) {
     for (int x = 0; x < plan.width; x += tile) {
-      if (stop.cancel && stop.cancel->load()) {
-        gl_.Disable(GL_SCISSOR_TEST);
-        throw DrawCancelled(false);
+      const bool cancelled = stop.cancel && stop.cancel->load();
+      const bool late = stop.deadline && Clock::now() > *stop.deadline;
+      if (cancelled || late) {
+        finish(true);
+        throw DrawCancelled(!cancelled);
       }
-      if (stop.deadline && Clock::now() > *stop.deadline) {
-        gl_.Disable(GL_SCISSOR_TEST);
-        throw DrawCancelled(true);
-      }
+      GLuint* pair = &queries_[2 * (issued % 2)];
       gl_.Scissor(x, y, std::min(tile, plan.width - x), std::min(tile, plan.height - y));
-      gpu_ns += timed([&] { gl_.DrawArrays(GL_TRIANGLES, 0, 3); });
+      gl_.QueryCounter(pair[0], GL_TIMESTAMP);
+      gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+      gl_.QueryCounter(pair[1], GL_TIMESTAMP);
+      gl_.Flush();
+      if (issued > 0) gpu_ns += elapsed_ns(&queries_[2 * ((issued - 1) % 2)]);
+      ++issued;
     }
   }
-  gl_.Disable(GL_SCISSOR_TEST);
+  finish(true);
   return gpu_ns;
 }
 

@@ -61,13 +61,14 @@ class Driver {
   std::uint64_t draw_tiles(const RenderPlan& plan, const StopToken& stop);
   std::uint64_t draw_rasterized(const RenderPlan& plan, const StopToken& stop);
   std::uint64_t timed(const std::function<void()>& commands);
+  std::uint64_t elapsed_ns(const GLuint* pair);  // waits for the pair's second timestamp
 
   std::unique_ptr<Platform> platform_;
   GlApi gl_;
   std::string renderer_, version_;
   std::map<std::uint64_t, GLuint> programs_;
   GLuint vao_ = 0, fbo_ = 0;
-  GLuint queries_[2] = {};
+  GLuint queries_[4] = {};  // two timestamp pairs: two tiles in flight
   static constexpr int kTargets = 7;
   GLuint targets_[kTargets] = {};
   GLuint depth_target_ = 0;  // 32-bit float depth: the ray parameter t (rasterized methods)

@@ -39,7 +39,7 @@ class Platform;
   X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v) X(PFNGLQUERYCOUNTERPROC, QueryCounter)  \
   X(PFNGLDEPTHFUNCPROC, DepthFunc) X(PFNGLDEPTHMASKPROC, DepthMask)                          \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv) X(PFNGLCOLORMASKIPROC, ColorMaski)                \
-  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)
+  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced) X(PFNGLFLUSHPROC, Flush)
 
 /// Function table for one context. Members are named like GL without the `gl` prefix.
 struct GlApi {

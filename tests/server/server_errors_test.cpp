@@ -186,7 +186,9 @@ TEST_F(ServerTest, DeadlineGives504AndTheNextRequestIsServed) {
 TEST_F(ServerTest, ClientDisconnectCancelsItsJob) {
   {
     auto c = client(/*read_timeout_ms=*/150);  // gives up early and closes the connection
-    auto r = c->Post("/v1/render", small_scene(2048, 512).dump(), "application/json");
+    json slow = small_scene(2048, 512);
+    slow["method"] = "newton-fd";  // many tiles, the slowest method: the cancel lands mid-render
+    auto r = c->Post("/v1/render", slow.dump(), "application/json");
     EXPECT_FALSE(r);
   }
   std::string metrics;
