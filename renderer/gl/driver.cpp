@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <limits>
 
 #include "renderer/error.h"
@@ -15,7 +18,16 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
-constexpr std::size_t kMaxCachedPrograms = 64;
+constexpr std::size_t kMaxCachedPrograms = 24;
+
+// Gives freed heap pages back to the system (glibc keeps them otherwise: a compiled and
+// deleted llvmpipe program leaves megabytes of free heap behind, which the soak saw as
+// RSS growth).
+void return_free_heap() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
 }  // namespace
 
 Driver::Driver(std::unique_ptr<Platform> platform)
@@ -33,7 +45,7 @@ Driver::Driver(std::unique_ptr<Platform> platform)
 }
 
 Driver::~Driver() {
-  for (auto& [key, program] : programs_) gl_.DeleteProgram(program);
+  for (auto& [key, cached] : programs_) gl_.DeleteProgram(cached.program);
   if (target_w_) {
     gl_.DeleteTextures(kTargets, targets_);
     gl_.DeleteTextures(1, &depth_target_);
@@ -74,7 +86,8 @@ GLuint compile_stage(const GlApi& gl, GLenum stage, const std::string& source) {
 GLuint Driver::program_for(const RenderPlan& plan, DrawStats& stats) {
   if (auto it = programs_.find(plan.program_key); it != programs_.end()) {
     stats.cache_hit = true;
-    return it->second;
+    it->second.last_used = ++use_clock_;
+    return it->second.program;
   }
   const auto start = Clock::now();
   validate_glsl(plan.vertex_source, false);
@@ -101,11 +114,16 @@ GLuint Driver::program_for(const RenderPlan& plan, DrawStats& stats) {
     gl_.DeleteProgram(program);
     throw InternalError(std::string("linking the program failed: ") + log);
   }
-  if (programs_.size() >= kMaxCachedPrograms) {  // bounded cache: start over
-    for (auto& [key, p] : programs_) gl_.DeleteProgram(p);
-    programs_.clear();
+  if (programs_.size() >= kMaxCachedPrograms) {  // bounded cache: evict the least recently used
+    auto oldest = std::min_element(programs_.begin(), programs_.end(), [](const auto& a, const auto& b) {
+      return a.second.last_used < b.second.last_used;
+    });
+    gl_.DeleteProgram(oldest->second.program);
+    programs_.erase(oldest);
+    gl_.Finish();  // llvmpipe frees the program's code once no draw uses it
+    return_free_heap();
   }
-  programs_[plan.program_key] = program;
+  programs_[plan.program_key] = {program, ++use_clock_};
   stats.cache_hit = false;
   stats.compile_ms = ms_since(start);
   check("compiling the program");

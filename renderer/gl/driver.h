@@ -66,7 +66,14 @@ class Driver {
   std::unique_ptr<Platform> platform_;
   GlApi gl_;
   std::string renderer_, version_;
-  std::map<std::uint64_t, GLuint> programs_;
+  /// Program cache by source hash, least recently used evicted first (an llvmpipe program
+  /// costs ~5.7 MiB of RSS, so the count bound is a memory bound).
+  struct CachedProgram {
+    GLuint program = 0;
+    std::uint64_t last_used = 0;
+  };
+  std::map<std::uint64_t, CachedProgram> programs_;
+  std::uint64_t use_clock_ = 0;
   GLuint vao_ = 0, fbo_ = 0;
   GLuint queries_[4] = {};  // two timestamp pairs: two tiles in flight
   static constexpr int kTargets = 7;

@@ -136,6 +136,21 @@ TEST(Render, CameraAndPointChangesReuseTheProgram) {
   EXPECT_EQ(r.stats.compile_ms, 0.0);
 }
 
+TEST(Render, ProgramCacheKeepsTheProgramInUse) {
+  // Least recently used goes first: a scene drawn between every new program stays cached
+  // while 30 others (more than the cache holds) come and go.
+  json hot = box_scene("orthographic", 8);
+  draw_scene(hot);
+  for (int i = 0; i < 30; ++i) {
+    json cold = {{"solids", {{{"points", {{"O", {0, 0, 0}}, {"X", {1, 0, 0}}, {"Y", {0, 1, 0}}, {"Z", {0, 0, 1}}}},
+                              {"weights", {{"X", "u*(1+" + std::to_string(i + 1) + "*v*w/100)"}, {"Y", "v"}, {"Z", "w"}}}}}},
+                 {"image", {{"width", 8}, {"height", 8}}},
+                 {"method", "newton-fd"}};
+    EXPECT_FALSE(draw_scene(cold).stats.cache_hit) << i;
+    EXPECT_TRUE(draw_scene(hot).stats.cache_hit) << i;
+  }
+}
+
 TEST(Render, GlslangErrorQuotesGeneratedLine) {
   try {
     gl::validate_glsl("#version 450 core\nout vec4 c;\nvoid main() { c = vec4(nope); }\n", true);
