@@ -6,10 +6,12 @@
 speed_vs_accuracy.png: ms/frame (1920x1080 when measured, else the largest size) against the
 max depth error |t - t_exact| from the oracle (faceted scenes), both log; one series per method,
 parameter sweeps (delta, max_iterations, tessellation N) drawn as lines; the null-shader floor as a dashed line.
+equal-time.md: the tessellation baseline's depth error at each ray method's frame time.
 stability.png: wrong-segment rate by family x method.
 """
 import argparse
 import json
+import math
 import os
 from collections import defaultdict
 
@@ -62,6 +64,40 @@ def speed_vs_accuracy(rows, out_path):
     fig.savefig(out_path, dpi=110)
 
 
+def equal_time(rows, out_path):
+    """Depth error of the tessellation baseline at each ray method's frame time (log-log
+    interpolation along the N sweep), per scene and size: issue 5's "at equal frame time"."""
+    lines = ["| scene | size | method | ms/frame | max |Δt| | tessellate at that time: N | its max |Δt| | ratio |",
+             "|---|---|---|---:|---:|---:|---:|---:|"]
+    keys = sorted({(r["scene"], r["width"], r["height"]) for r in rows})
+    for scene, w, h in keys:
+        here = [r for r in rows if (r["scene"], r["width"], r["height"]) == (scene, w, h) and r.get("accuracy")]
+        tess = sorted((r for r in here if r["method"] == "tessellate"), key=lambda r: r["render_ms"])
+        if len(tess) < 2:
+            continue
+        for r in here:
+            if r["method"] in ("tessellate", "null") or r["sweep"]:
+                continue
+            ms, err = r["render_ms"], r["accuracy"]["depth"]["t"]["max"]
+            below = [t for t in tess if t["render_ms"] <= ms]
+            above = [t for t in tess if t["render_ms"] > ms]
+            if below and above:
+                a, b = below[-1], above[0]
+                f = (math.log(ms) - math.log(a["render_ms"])) / (math.log(b["render_ms"]) - math.log(a["render_ms"]))
+                ea, eb = (max(x["accuracy"]["depth"]["t"]["max"], 1e-12) for x in (a, b))
+                te = math.exp(math.log(ea) + f * (math.log(eb) - math.log(ea)))
+                n = f"{a['tessellation']}–{b['tessellation']}"
+            elif above:  # the ray method is faster than the cheapest tessellation measured
+                te, n = above[0]["accuracy"]["depth"]["t"]["max"], f"< {above[0]['tessellation']}"
+            else:  # slower than the finest tessellation measured: the finest is an upper bound
+                te, n = below[-1]["accuracy"]["depth"]["t"]["max"], f"> {below[-1]['tessellation']}"
+            ratio = te / max(err, 1e-12)
+            lines.append(f"| {scene} | {w}×{h} | {r['method']} | {ms:.1f} | {err:.2g} | {n} | {te:.2g} | {ratio:.0f}× |")
+    with open(out_path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
 def stability(rows, out_path):
     families = []
     for r in rows:
@@ -98,7 +134,9 @@ def main():
     a = p.parse_args()
     os.makedirs(a.out_dir, exist_ok=True)
     with open(a.bench) as f:
-        speed_vs_accuracy(json.load(f)["rows"], os.path.join(a.out_dir, "speed_vs_accuracy.png"))
+        rows = json.load(f)["rows"]
+    speed_vs_accuracy(rows, os.path.join(a.out_dir, "speed_vs_accuracy.png"))
+    equal_time(rows, os.path.join(a.out_dir, "equal-time.md"))
     if a.stability:
         with open(a.stability) as f:
             stability(json.load(f)["rows"], os.path.join(a.out_dir, "stability.png"))

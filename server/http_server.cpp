@@ -70,12 +70,22 @@ void HttpServer::install_routes() {
       http_.Get(route.path, handler);
     }
   }
-  http_.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+  const ServerOptions* o = &service_->options;
+  http_.set_pre_routing_handler([o](const httplib::Request& req, httplib::Response& res) {
     t_request_start = Clock::now();
     last_error_code().clear();
+    // An announced body over --max-body gets its 413 now: httplib would first read and
+    // discard all of it (until the read timeout for a client that never sends it). The
+    // connection closes after the answer, so the unread body is not taken for a request.
+    const std::string length = req.get_header_value("Content-Length");
+    if (!length.empty() && length.size() <= 19 && length.find_first_not_of("0123456789") == std::string::npos &&
+        std::stoull(length) > o->max_body) {
+      res.set_header("Connection", "close");
+      send_error(res, library_error(*o, 413));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
-  const ServerOptions* o = &service_->options;
   http_.set_error_handler(httplib::Server::HandlerWithResponse(
       [o](const httplib::Request&, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;  // ours already

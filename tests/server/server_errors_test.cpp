@@ -1,6 +1,13 @@
 // The bad-input matrix, the bounded queue under concurrency, deadlines, cancellation and
 // graceful stop.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "renderer/methods.h"
@@ -133,6 +140,33 @@ TEST_F(ServerTest, BadInputMatrix) {
   // None of it hurt the service.
   EXPECT_EQ(get("/healthz")->status, 200);
   EXPECT_EQ(post("/v1/render", small_scene(16, 16).dump())->status, 200);
+}
+
+TEST_F(ServerTest, OversizeContentLengthIsRefusedBeforeTheBody) {
+  // Headers that announce 100 MB, then nothing: the 413 comes at once (not after the read
+  // timeout spent discarding a body that never arrives) and the connection closes.
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port_));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  timeval timeout{5, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  const std::string head =
+      "POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 100000000\r\n\r\n{";
+  ASSERT_EQ(::send(fd, head.data(), head.size(), 0), static_cast<ssize_t>(head.size()));
+  const auto start = std::chrono::steady_clock::now();
+  std::string answer;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) answer.append(buf, static_cast<std::size_t>(n));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ::close(fd);
+  EXPECT_EQ(answer.rfind("HTTP/1.1 413", 0), 0u) << answer;
+  EXPECT_NE(answer.find("payload_too_large"), std::string::npos) << answer;
+  EXPECT_LT(seconds, 3.0) << "the answer (and the close) waited for the body";
+  EXPECT_EQ(get("/healthz")->status, 200);
 }
 
 TEST_F(ServerTest, ConcurrentRequestsGetAnImageOr503) {
