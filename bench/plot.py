@@ -67,7 +67,7 @@ def speed_vs_accuracy(rows, out_path):
 def equal_time(rows, out_path):
     """Depth error of the tessellation baseline at each ray method's frame time (log-log
     interpolation along the N sweep), per scene and size: issue 5's "at equal frame time"."""
-    lines = ["| scene | size | method | ms/frame | max |Δt| | tessellate at that time: N | its max |Δt| | ratio |",
+    lines = ["| scene | size | method | ms/frame | max \\|Δt\\| | tessellate at that time: N | its max \\|Δt\\| | tessellate ÷ method |",
              "|---|---|---|---:|---:|---:|---:|---:|"]
     keys = sorted({(r["scene"], r["width"], r["height"]) for r in rows})
     for scene, w, h in keys:
@@ -92,7 +92,7 @@ def equal_time(rows, out_path):
             else:  # slower than the finest tessellation measured: the finest is an upper bound
                 te, n = below[-1]["accuracy"]["depth"]["t"]["max"], f"> {below[-1]['tessellation']}"
             ratio = te / max(err, 1e-12)
-            lines.append(f"| {scene} | {w}×{h} | {r['method']} | {ms:.1f} | {err:.2g} | {n} | {te:.2g} | {ratio:.0f}× |")
+            lines.append(f"| {scene} | {w}×{h} | {r['method']} | {ms:.1f} | {err:.2g} | {n} | {te:.2g} | {ratio:.2g}× |")
     with open(out_path, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

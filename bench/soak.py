@@ -8,7 +8,9 @@ Reports p50/p99 by kind, answers by status, and the server's RSS (/proc/PID/stat
 start, after warm-up, at the end and at its peak.
 
 Targets (exit status 1 when missed): no 5xx other than 503/504, no wrong answer, no crash
-(the process is alive at the end and exits 0 on SIGTERM), RSS growth after warm-up < 5 %.
+(the process is alive at the end and exits 0 on SIGTERM), RSS growth after warm-up < 5 %
+(median of the last 60 s against the median of the 60 s after warm-up; RSS is sampled every
+2 s, and single samples swing by a few % with the program cache's content).
 
     bench/soak.py [--tpps build/tpps] [--duration 600] [--warmup 60] [--concurrency 16]
                   [--report bench/results/soak.md]
@@ -315,7 +317,22 @@ def main():
     rss.setdefault("warm", rss["start"])
     rss.setdefault("end", samples[-1][1] if samples else 0)
     peak = max([s[1] for s in samples] + [rss["start"]])
-    growth = (rss["end"] - rss["warm"]) / rss["warm"] * 100 if rss["warm"] else float("nan")
+    # Growth from medians of 60 s windows (right after warm-up, and the last 60 s): single
+    # samples swing by several % as programs of different sizes enter and leave the cache.
+    window = 60.0
+    first = sorted(k for t, k in samples if warmup <= t < warmup + window)
+    last = sorted(k for t, k in samples if t >= elapsed - window)
+    rss["warm_median"] = first[len(first) // 2] if first else rss["warm"]
+    rss["end_median"] = last[len(last) // 2] if last else rss["end"]
+    growth = (rss["end_median"] - rss["warm_median"]) / rss["warm_median"] * 100 if rss["warm_median"] else float("nan")
+    after = [(t, k) for t, k in samples if t >= warmup]
+    slope = float("nan")  # least-squares trend after warm-up, MiB per 10 minutes
+    if len(after) >= 2:
+        mt = sum(t for t, _ in after) / len(after)
+        mk = sum(k for _, k in after) / len(after)
+        var = sum((t - mt) ** 2 for t, _ in after)
+        if var > 0:
+            slope = sum((t - mt) * (k - mk) for t, k in after) / var * 600 / 1024
 
     total = sum(results.by_status.values())
     bad_5xx = sum(n for (k, s), n in results.by_status.items() if s >= 500 and s not in (503, 504))
@@ -350,10 +367,13 @@ def main():
         lines.append(f"| {kind} | {status} | {n} |")
     lines += ["", "| RSS | MiB |", "|---|---|",
               f"| start (idle, context up) | {rss['start'] / 1024:.1f} |",
-              f"| after warm-up ({warmup:g} s) | {rss['warm'] / 1024:.1f} |",
-              f"| end | {rss['end'] / 1024:.1f} |",
+              f"| after warm-up ({warmup:g} s), one sample | {rss['warm'] / 1024:.1f} |",
+              f"| end, one sample | {rss['end'] / 1024:.1f} |",
+              f"| median of the 60 s after warm-up | {rss['warm_median'] / 1024:.1f} |",
+              f"| median of the last 60 s | {rss['end_median'] / 1024:.1f} |",
               f"| peak | {peak / 1024:.1f} |",
-              f"| growth after warm-up | {growth:+.2f} % |", ""]
+              f"| growth after warm-up (medians) | {growth:+.2f} % |",
+              f"| trend after warm-up (least squares) | {slope:+.1f} MiB / 10 min |", ""]
     if metrics_text:
         lines += [f"Server counters at the end: program cache hits {metric(metrics_text, 'tpps_program_cache_hits_total'):.0f}, "
                   f"misses {metric(metrics_text, 'tpps_program_cache_misses_total'):.0f}, GL context rebuilds "

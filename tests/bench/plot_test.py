@@ -44,7 +44,7 @@ def main():
     expected = 10 ** -5.5
     assert cells[5] == "128–512", cells
     assert math.isclose(float(cells[6]), expected, rel_tol=0.02), cells
-    assert cells[7] == f"{expected / 1e-7:.0f}×", cells
+    assert cells[7] == f"{expected / 1e-7:.2g}×", cells
     print("ok")
 
 
