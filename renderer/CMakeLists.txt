@@ -6,6 +6,9 @@ file(GLOB TPPS_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
 add_library(tpps_core STATIC ${TPPS_CORE_SOURCES})
+if(TPPS_SANITIZE)  # platform.cpp then pins the GL libraries, so LeakSanitizer can name their frames
+  set_source_files_properties(gl/platform.cpp PROPERTIES COMPILE_DEFINITIONS TPPS_SANITIZE_BUILD)
+endif()
 target_include_directories(tpps_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tpps_core PUBLIC TPPS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(tpps_core

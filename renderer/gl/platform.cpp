@@ -3,6 +3,9 @@
 #include "renderer/gl/platform.h"
 
 #include <GL/glcorearb.h>
+#ifdef TPPS_SANITIZE_BUILD
+#include <dlfcn.h>
+#endif
 
 #include <charconv>
 #include <cstdio>
@@ -87,7 +90,24 @@ PlatformOptions platform_options_from_env(PlatformOptions base) {
   return base;
 }
 
+#ifdef TPPS_SANITIZE_BUILD
+// Sanitizer builds only: LeakSanitizer reports at exit, after Mesa has unloaded its driver,
+// so frames inside the driver point at whatever is mapped there later and cannot be named
+// or suppressed (tests/sanitizer/lsan.supp). Pinning the GL libraries keeps them named.
+void pin_gl_libraries() {
+  static const bool pinned = [] {
+    for (const char* name : {"libEGL_mesa.so.0", "libOSMesa.so.8", "/usr/lib/x86_64-linux-gnu/dri/swrast_dri.so"})
+      dlopen(name, RTLD_LAZY | RTLD_NODELETE);  // the handle is kept on purpose
+    return true;
+  }();
+  (void)pinned;
+}
+#endif
+
 std::unique_ptr<Platform> create_platform(const PlatformOptions& options) {
+#ifdef TPPS_SANITIZE_BUILD
+  pin_gl_libraries();
+#endif
   using Factory = std::unique_ptr<Platform> (*)(int);
   struct Candidate {
     BackendKind kind;
