@@ -377,7 +377,8 @@ def main():
     if metrics_text:
         lines += [f"Server counters at the end: program cache hits {metric(metrics_text, 'tpps_program_cache_hits_total'):.0f}, "
                   f"misses {metric(metrics_text, 'tpps_program_cache_misses_total'):.0f}, GL context rebuilds "
-                  f"{metric(metrics_text, 'tpps_gpu_context_rebuilds_total'):.0f}; exit status after SIGTERM: {exit_code}.", ""]
+                  f"{metric(metrics_text, 'tpps_gpu_context_rebuilds_total'):.0f}, planned renewals "
+                  f"{metric(metrics_text, 'tpps_gpu_context_renewals_total'):.0f}; exit status after SIGTERM: {exit_code}.", ""]
     lines += ["| target | met |", "|---|---|"] + [f"| {k} | {'yes' if ok else 'NO'} |" for k, ok in verdicts.items()]
     if results.wrong:
         lines += ["", "Wrong answers (first 10):", ""] + [f"- {w}" for w in results.wrong[:10]]

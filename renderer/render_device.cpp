@@ -1,5 +1,7 @@
 #include "renderer/render_device.h"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cstdlib>
 #include <string_view>
@@ -63,7 +65,8 @@ void inject_draw_failures(int draws, std::chrono::milliseconds rebuild_delay) {
   faults().failing_draws = draws;
 }
 
-RenderDevice::RenderDevice(const gl::PlatformOptions& options) {
+RenderDevice::RenderDevice(const gl::PlatformOptions& options, int compiles_per_context)
+    : compiles_per_context_(std::max(1, compiles_per_context)) {
   if (!faults().env_error.empty()) throw InternalError(faults().env_error);
   std::promise<void> ready;
   std::future<void> started = ready.get_future();
@@ -99,7 +102,7 @@ void RenderDevice::fail(const std::string& why) {
   needs_rebuild_ = true;
 }
 
-bool RenderDevice::rebuild(const gl::PlatformOptions& options) {
+bool RenderDevice::rebuild(const gl::PlatformOptions& options, bool planned) {
   driver_.reset();  // the old context goes first: one context per thread at a time
   if (long long delay = faults().rebuild_delay_ms.load(); delay > 0)
     std::this_thread::sleep_for(std::chrono::milliseconds(delay));
@@ -111,7 +114,8 @@ bool RenderDevice::rebuild(const gl::PlatformOptions& options) {
     return false;
   }
   needs_rebuild_ = false;
-  ++rebuilds_;
+  compiles_in_context_ = 0;
+  ++(planned ? renewals_ : rebuilds_);
   healthy_ = true;
   return true;
 }
@@ -140,6 +144,14 @@ void RenderDevice::run(gl::PlatformOptions options, std::promise<void> ready) {
       tasks_.pop_front();
     }
     if (needs_rebuild_ && retry_before_next_task) retry_before_next_task = !rebuild(options);
+    if (!needs_rebuild_ && compiles_in_context_ >= compiles_per_context_) {
+      // Planned renewal between jobs; if it fails, the device is unhealthy as after any
+      // failed rebuild and the next task retries.
+      if (!rebuild(options, /*planned=*/true)) {
+        fail(last_failure());
+        retry_before_next_task = true;
+      }
+    }
     task();
   }
   driver_.reset();  // on this thread: the context is current here
@@ -157,6 +169,7 @@ std::future<DrawResult> RenderDevice::submit(RenderPlan plan, gl::StopToken stop
         DrawResult r;
         if (faults().take()) throw ContextLost("injected GL failure (TPPS_FAULT_INJECT)");
         r.frame = driver_->draw(plan, stop, r.stats);
+        if (!r.stats.cache_hit) ++compiles_in_context_;
         promise->set_value(std::move(r));
       } catch (const InternalError& e) {
         // A GL-layer failure: the context may be unusable. Unhealthy before the caller

@@ -45,7 +45,8 @@ class RenderDevice {
  public:
   /// Starts the render thread and creates the context on it; throws tpps::InternalError
   /// (with what was tried) when no backend works.
-  explicit RenderDevice(const gl::PlatformOptions& options);
+  /// `compiles_per_context`: program compiles before a planned renewal (see renewals()).
+  explicit RenderDevice(const gl::PlatformOptions& options, int compiles_per_context = kCompilesPerContext);
   ~RenderDevice();
   RenderDevice(const RenderDevice&) = delete;
   RenderDevice& operator=(const RenderDevice&) = delete;
@@ -61,8 +62,13 @@ class RenderDevice {
   bool healthy() const { return healthy_.load(); }
   /// Why the device last became unhealthy (empty when it never did).
   std::string last_failure() const;
-  /// Completed context rebuilds since construction.
+  /// Completed context rebuilds since construction (after failures).
   long rebuilds() const { return rebuilds_.load(); }
+  /// Planned context renewals: every `compiles_per_context` program compiles the render thread
+  /// replaces its context between jobs, because llvmpipe keeps ~20 KiB per compiled program
+  /// in the context until the context goes (bench/results/soak.md).
+  long renewals() const { return renewals_.load(); }
+  static constexpr int kCompilesPerContext = 256;
 
   /// Facts about the context, fixed after construction (a rebuild uses the same options).
   const std::string& renderer() const { return renderer_; }
@@ -74,8 +80,9 @@ class RenderDevice {
   void run(gl::PlatformOptions options, std::promise<void> ready);
   // On the render thread: marks the device unhealthy and schedules a rebuild.
   void fail(const std::string& why);
-  // On the render thread: replaces the driver; true when the new one is up.
-  bool rebuild(const gl::PlatformOptions& options);
+  // On the render thread: replaces the driver; true when the new one is up. `planned`:
+  // a renewal (counted in renewals()), not recovery from a failure.
+  bool rebuild(const gl::PlatformOptions& options, bool planned = false);
 
   std::mutex mutex_;
   std::condition_variable wake_;
@@ -84,8 +91,10 @@ class RenderDevice {
   std::string renderer_, version_, backend_, description_;
   std::unique_ptr<gl::Driver> driver_;  // render thread only; null while a rebuild fails
   bool needs_rebuild_ = false;          // render thread only
+  int compiles_in_context_ = 0;         // render thread only
+  const int compiles_per_context_;
   std::atomic<bool> healthy_{true};
-  std::atomic<long> rebuilds_{0};
+  std::atomic<long> rebuilds_{0}, renewals_{0};
   mutable std::mutex failure_mutex_;
   std::string last_failure_;
   std::thread thread_;

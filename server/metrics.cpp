@@ -102,6 +102,9 @@ std::string Metrics::text() const {
   out += "tpps_program_cache_misses_total " + std::to_string(cache_misses_) + "\n";
   help(out, "tpps_gpu_context_rebuilds_total", "counter", "GL contexts rebuilt after a draw failed in the GL layer.");
   out += "tpps_gpu_context_rebuilds_total " + std::to_string(context_rebuilds.load()) + "\n";
+  help(out, "tpps_gpu_context_renewals_total", "counter",
+       "GL contexts replaced on purpose after many program compiles (llvmpipe keeps memory per compile).");
+  out += "tpps_gpu_context_renewals_total " + std::to_string(context_renewals.load()) + "\n";
   help(out, "tpps_compile_seconds_total", "counter", "Time spent compiling GL programs.");
   out += "tpps_compile_seconds_total " + number(compile_seconds_) + "\n";
   return out;

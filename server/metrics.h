@@ -48,6 +48,7 @@ class Metrics {
   std::atomic<long> renders_in_flight{0};  // jobs on the render thread (0 or 1)
   std::atomic<int> ready{0};               // 1 once the GL context is up (0 while it is rebuilt)
   std::atomic<long> context_rebuilds{0};   // GL contexts rebuilt after a failed draw
+  std::atomic<long> context_renewals{0};   // GL contexts replaced after many compiles
 
   /// The whole exposition text.
   std::string text() const;

@@ -91,6 +91,7 @@ void healthz(Service& s, const httplib::Request&, httplib::Response& res) {
     body["renderer"] = device->renderer();
     body["gl_version"] = device->gl_version();
     body["gpu_context_rebuilds"] = device->rebuilds();
+    body["gpu_context_renewals"] = device->renewals();
     if (state == DeviceState::Ready) {
       body["status"] = "ok";
       res.set_content(body.dump(), "application/json");
@@ -114,6 +115,7 @@ void metrics(Service& s, const httplib::Request&, httplib::Response& res) {
   if (RenderDevice* device = s.device()) {
     s.metrics.ready = device->healthy() ? 1 : 0;
     s.metrics.context_rebuilds = device->rebuilds();
+    s.metrics.context_renewals = device->renewals();
   }
   res.set_content(s.metrics.text(), "text/plain; version=0.0.4; charset=utf-8");
 }

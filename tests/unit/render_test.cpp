@@ -151,6 +151,24 @@ TEST(Render, ProgramCacheKeepsTheProgramInUse) {
   }
 }
 
+TEST(Render, ContextIsRenewedAfterManyCompiles) {
+  // Every `compiles_per_context` compiles the render thread replaces its context between
+  // jobs (llvmpipe keeps memory per compiled program until its context goes); draws go on.
+  RenderDevice renewing(gl::PlatformOptions{}, /*compiles_per_context=*/2);
+  for (int i = 0; i < 5; ++i) {
+    json scene = {{"solids", {{{"points", {{"O", {0, 0, 0}}, {"X", {1, 0, 0}}, {"Y", {0, 1, 0}}, {"Z", {0, 0, 1}}}},
+                               {"weights", {{"X", "u*(1+" + std::to_string(i + 1) + "*v/100)"}, {"Y", "v"}, {"Z", "w"}}}}}},
+                  {"image", {{"width", 8}, {"height", 8}}},
+                  {"method", "newton"}};
+    DrawResult r = renewing.draw(plan_render(parse_scene(scene), kOutDepth));
+    EXPECT_FALSE(r.stats.cache_hit) << i;
+    EXPECT_GE(r.frame.depth[4 * (4 * 8 + 4) + 3], 0.0f) << "the centre ray hits, draw " << i;
+  }
+  EXPECT_EQ(renewing.renewals(), 2);  // before the third and the fifth draw
+  EXPECT_EQ(renewing.rebuilds(), 0);
+  EXPECT_TRUE(renewing.healthy());
+}
+
 TEST(Render, GlslangErrorQuotesGeneratedLine) {
   try {
     gl::validate_glsl("#version 450 core\nout vec4 c;\nvoid main() { c = vec4(nope); }\n", true);
