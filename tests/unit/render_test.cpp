@@ -136,16 +136,21 @@ TEST(Render, CameraAndPointChangesReuseTheProgram) {
   EXPECT_EQ(r.stats.compile_ms, 0.0);
 }
 
+// An 8x8 render of a weights-defined solid whose expression (so program) differs for each i.
+json new_program_scene(int i, const std::string& method) {
+  return {{"solids", {{{"points", {{"O", {0, 0, 0}}, {"X", {1, 0, 0}}, {"Y", {0, 1, 0}}, {"Z", {0, 0, 1}}}},
+                       {"weights", {{"X", "u*(1+" + std::to_string(i + 1) + "*v*w/100)"}, {"Y", "v"}, {"Z", "w"}}}}}},
+          {"image", {{"width", 8}, {"height", 8}}},
+          {"method", method}};
+}
+
 TEST(Render, ProgramCacheKeepsTheProgramInUse) {
   // Least recently used goes first: a scene drawn between every new program stays cached
   // while 30 others (more than the cache holds) come and go.
   json hot = box_scene("orthographic", 8);
   draw_scene(hot);
   for (int i = 0; i < 30; ++i) {
-    json cold = {{"solids", {{{"points", {{"O", {0, 0, 0}}, {"X", {1, 0, 0}}, {"Y", {0, 1, 0}}, {"Z", {0, 0, 1}}}},
-                              {"weights", {{"X", "u*(1+" + std::to_string(i + 1) + "*v*w/100)"}, {"Y", "v"}, {"Z", "w"}}}}}},
-                 {"image", {{"width", 8}, {"height", 8}}},
-                 {"method", "newton-fd"}};
+    const json cold = new_program_scene(i, "newton-fd");
     EXPECT_FALSE(draw_scene(cold).stats.cache_hit) << i;
     EXPECT_TRUE(draw_scene(hot).stats.cache_hit) << i;
   }
@@ -156,10 +161,7 @@ TEST(Render, ContextIsRenewedAfterManyCompiles) {
   // jobs (llvmpipe keeps memory per compiled program until its context goes); draws go on.
   RenderDevice renewing(gl::PlatformOptions{}, /*compiles_per_context=*/2);
   for (int i = 0; i < 5; ++i) {
-    json scene = {{"solids", {{{"points", {{"O", {0, 0, 0}}, {"X", {1, 0, 0}}, {"Y", {0, 1, 0}}, {"Z", {0, 0, 1}}}},
-                               {"weights", {{"X", "u*(1+" + std::to_string(i + 1) + "*v/100)"}, {"Y", "v"}, {"Z", "w"}}}}}},
-                  {"image", {{"width", 8}, {"height", 8}}},
-                  {"method", "newton"}};
+    const json scene = new_program_scene(i, "newton");
     DrawResult r = renewing.draw(plan_render(parse_scene(scene), kOutDepth));
     EXPECT_FALSE(r.stats.cache_hit) << i;
     EXPECT_GE(r.frame.depth[4 * (4 * 8 + 4) + 3], 0.0f) << "the centre ray hits, draw " << i;
