@@ -22,6 +22,15 @@ UniformValue floats(std::string name, int components, std::vector<float> values)
   return u;
 }
 
+UniformValue doubles(std::string name, int components, std::vector<double> values) {
+  UniformValue u;
+  u.name = std::move(name);
+  u.is_double = true;
+  u.components = components;
+  u.doubles = std::move(values);
+  return u;
+}
+
 UniformValue ints(std::string name, int components, std::vector<int> values) {
   UniformValue u;
   u.name = std::move(name);
@@ -50,8 +59,8 @@ struct Program {
   std::vector<UniformValue> uniforms;
 };
 
-Program build_program(const std::vector<Solid>& solids, Method method, const std::string& solids_path,
-                      bool single, ShaderFeatures variant) {
+Program build_program(const std::vector<Solid>& solids, Method method, const MethodOptions& options,
+                      const std::string& solids_path, bool single, ShaderFeatures variant) {
   Program prog;
   prog.features = std::move(variant);
   ShaderFeatures& f = prog.features;
@@ -74,22 +83,31 @@ Program build_program(const std::vector<Solid>& solids, Method method, const std
     f.face_bounds = true;
     for (const FaceAnalysis& a : faces) f.curved.push_back(!a.convex_faceted);
   }
-  std::vector<float> planes;
+  std::vector<double> planes;
   std::vector<int> plane_faces;
+  if (options.double_precision && method != Method::Planes)
+    throw UserError("method_options.precision",
+                    "\"double\" is implemented for planes (the closed form); " + to_string(method) +
+                        " evaluates the weight expressions, and GLSL has no fp64 sin, cos, exp or pow",
+                    "not_renderable");
   if (method == Method::Planes) {
     f.planes = true;
+    f.fp64 = options.double_precision;
     for (std::size_t i = 0; i < solids.size(); ++i) {
       if (!faces[i].convex_faceted)
         throw UserError(single ? solids_path : solids_path + "[" + std::to_string(i) + "]",
                         "planes needs a convex faceted solid: " + faces[i].reason, "not_renderable");
       f.plane_counts.push_back(faces[i].planes.size());
       for (const FacePlane& p : faces[i].planes) {
-        append(planes, p.normal);
-        planes.push_back(static_cast<float>(p.offset - glm::dot(p.normal, prog.origin)));
+        planes.insert(planes.end(), {p.normal.x, p.normal.y, p.normal.z, p.offset - glm::dot(p.normal, prog.origin)});
         plane_faces.push_back(p.face);
       }
     }
-    prog.uniforms.push_back(floats("u_planes", 4, std::move(planes)));
+    if (f.fp64) {
+      prog.uniforms.push_back(doubles("u_planes", 4, std::move(planes)));
+    } else {
+      prog.uniforms.push_back(floats("u_planes", 4, std::vector<float>(planes.begin(), planes.end())));
+    }
     prog.uniforms.push_back(ints("u_plane_face", 1, std::move(plane_faces)));
   }
   std::vector<float> points, colors, blo, bhi;
@@ -162,7 +180,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
   variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit)) != 0;
   variant.write_intervals = (outputs & kOutIntervals) != 0;
-  Program prog = build_program(scene.solids, method, "solids", false, variant);
+  Program prog = build_program(scene.solids, method, scene.method_options, "solids", false, variant);
   set_program(plan, scene.solids, method, prog);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
@@ -202,7 +220,7 @@ RenderPlan plan_intersect(const IntersectRequest& request) {
   ShaderFeatures variant;
   variant.segment_mode = true;
   variant.want_normal = false;
-  Program prog = build_program(solids, method, "solid", true, variant);
+  Program prog = build_program(solids, method, request.method_options, "solid", true, variant);
   set_program(plan, solids, method, prog);
   const int n = static_cast<int>(request.segments.size());
   plan.width = std::min(n, 1024);

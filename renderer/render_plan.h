@@ -14,9 +14,11 @@ namespace tpps {
 struct UniformValue {
   std::string name;
   bool is_int = false;
+  bool is_double = false;  // fp64 uniforms (dvec*), from `doubles`
   int components = 1;  // 1..4
   std::vector<float> floats;
   std::vector<int> ints;
+  std::vector<double> doubles;
 };
 
 /// Which read-back channels a caller needs (the program always writes all of them).

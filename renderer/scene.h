@@ -55,6 +55,7 @@ struct MethodOptions {
   int max_iterations = 100;
   int steps = 64;  // march: samples along the segment inside the solid's bounds
   int tessellation = 32;  // tessellate: each face cut into N x N quads (2 N² triangles)
+  bool double_precision = false;  // "precision": "double": planes clips in fp64 (GL 4.0)
 };
 
 struct Light {

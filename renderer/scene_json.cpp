@@ -171,7 +171,7 @@ Solid parse_solid(const json& value, const std::string& path, std::size_t index)
 namespace {
 
 MethodOptions parse_method_options(const json& value, const std::string& path) {
-  require_object(value, path, {"delta", "max_iterations", "steps", "tessellation"});
+  require_object(value, path, {"delta", "max_iterations", "steps", "tessellation", "precision"});
   MethodOptions o;
   if (value.contains("delta")) o.delta = number(value["delta"], join(path, "delta"), 1e-12, 0.5);
   if (value.contains("max_iterations"))
@@ -179,6 +179,12 @@ MethodOptions parse_method_options(const json& value, const std::string& path) {
   if (value.contains("steps")) o.steps = static_cast<int>(integer(value["steps"], join(path, "steps"), 2, 4096));
   if (value.contains("tessellation"))
     o.tessellation = static_cast<int>(integer(value["tessellation"], join(path, "tessellation"), 1, kMaxTessellation));
+  if (value.contains("precision")) {
+    const std::string p = string(value["precision"], join(path, "precision"));
+    if (p != "float" && p != "double")
+      throw UserError(join(path, "precision"), "expected \"float\" or \"double\", got \"" + p + "\"");
+    o.double_precision = p == "double";
+  }
   return o;
 }
 

@@ -60,7 +60,10 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   out += "const bool WANT_NORMAL = " + flag(features.want_normal) + ";\n";
   out += "const bool WANT_PARAMS = " + flag(features.want_params) + ";\n";
   out += "const bool WRITE_DATA = " + flag(features.write_data) + ";\n";
-  out += "const bool WRITE_INTERVALS = " + flag(features.write_intervals) + ";\n\n";
+  out += "const bool WRITE_INTERVALS = " + flag(features.write_intervals) + ";\n";
+  out += "// Arithmetic type of the planes clip (method_options.precision).\n";
+  out += features.fp64 ? "#define real double\n#define real3 dvec3\n#define real4 dvec4\n\n"
+                       : "#define real float\n#define real3 vec3\n#define real4 vec4\n\n";
   out += "const int NUM_SOLIDS = " + ns + ";\n";
   out += "uniform vec3 u_points[" + std::to_string(total_points) + "];  // control points, solid by solid\n";
   out += "uniform vec3 u_colors[" + ns + "];\n";
@@ -123,7 +126,7 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
     std::string starts = "0";
     for (std::size_t count : features.plane_counts) starts += ", " + std::to_string(total += count);
     out += "// Outward face planes (n, d): inside when dot(n, x) <= d; per solid a range.\n";
-    out += "uniform vec4 u_planes[" + std::to_string(std::max<std::size_t>(total, 1)) + "];\n";
+    out += "uniform real4 u_planes[" + std::to_string(std::max<std::size_t>(total, 1)) + "];\n";
     out += "uniform int u_plane_face[" + std::to_string(std::max<std::size_t>(total, 1)) + "];\n";
     out += "const int PLANE_START[" + std::to_string(solids.size() + 1) + "] = int[](" + starts + ");\n\n";
   }

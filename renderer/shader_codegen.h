@@ -25,6 +25,7 @@ struct ShaderFeatures {
   bool bounds = false;        // per-solid bounding boxes (solid_span)
   bool face_bounds = false;   // per-face bounding boxes (face_may_hit)
   bool planes = false;        // face-plane arrays with per-solid ranges
+  bool fp64 = false;          // planes: clip in double (real = double)
   std::vector<std::size_t> plane_counts;  // planes per solid
   bool curved_flags = false;  // SOLID_CURVED[] constants
   std::vector<bool> curved;

@@ -26,22 +26,26 @@ vec2 planes_invert(int solid, int face, vec3 X, inout int iterations) {
 Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   Hit h = no_hit();
   vec3 D = Q - P;
-  float t0 = 0.0, t1 = 1.0;
+  // The clip in `real` (float, or double with method_options.precision "double"); the
+  // segment's endpoints arrive in float either way.
+  real3 Pr = real3(P);
+  real3 Dr = real3(Q) - Pr;
+  real t0 = 0.0, t1 = 1.0;
   int f0 = -1, f1 = -1;
   vec3 n0 = vec3(0.0);
   for (int i = PLANE_START[solid]; i < PLANE_START[solid + 1]; ++i) {
-    vec3 n = u_planes[i].xyz;
-    float num = u_planes[i].w - dot(n, P);  // inside: t * dot(n, D) <= num
-    float den = dot(n, D);
+    real3 n = u_planes[i].xyz;
+    real num = u_planes[i].w - dot(n, Pr);  // inside: t * dot(n, D) <= num
+    real den = dot(n, Dr);
     if (den < 0.0) {
-      float t = num / den;  // entering
+      real t = num / den;  // entering
       if (t > t0 || (f0 < 0 && t == t0)) {
         t0 = t;
         f0 = u_plane_face[i];
-        n0 = n;
+        n0 = vec3(n);
       }
     } else if (den > 0.0) {
-      float t = num / den;  // leaving
+      real t = num / den;  // leaving
       if (t < t1 || (f1 < 0 && t == t1)) {
         t1 = t;
         f1 = u_plane_face[i];
@@ -52,14 +56,14 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
     if (t0 > t1) return h;
   }
   h.hit = true;
-  h.t_in = t0;
-  h.t_out = t1;
+  h.t_in = float(t0);
+  h.t_out = float(t1);
   h.face_in = f0;
   h.face_out = f1;
   h.normal = f0 >= 0 ? n0 : -normalize(D);  // segment starting inside: no entry face
   if (!WANT_PARAMS) return h;  // PNG renders do not read the parameter channels
-  if (f0 >= 0) h.uvw_in = face_uvw(f0, planes_invert(solid, f0, P + t0 * D, h.iterations));
-  if (f1 >= 0) h.uvw_out = face_uvw(f1, planes_invert(solid, f1, P + t1 * D, h.iterations));
+  if (f0 >= 0) h.uvw_in = face_uvw(f0, planes_invert(solid, f0, P + h.t_in * D, h.iterations));
+  if (f1 >= 0) h.uvw_out = face_uvw(f1, planes_invert(solid, f1, P + h.t_out * D, h.iterations));
   return h;
 }
 

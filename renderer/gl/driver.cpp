@@ -187,9 +187,17 @@ void Driver::set_uniforms(GLuint program, const RenderPlan& plan) {
   for (const UniformValue& u : plan.uniforms) {
     GLint loc = gl_.GetUniformLocation(program, u.name.c_str());
     if (loc < 0) continue;  // not used by this method: the compiler removed it
-    const GLsizei count = static_cast<GLsizei>(
-        (u.is_int ? u.ints.size() : u.floats.size()) / static_cast<std::size_t>(u.components));
-    if (u.is_int) {
+    const std::size_t values = u.is_int ? u.ints.size() : u.is_double ? u.doubles.size() : u.floats.size();
+    const GLsizei count = static_cast<GLsizei>(values / static_cast<std::size_t>(u.components));
+    if (u.is_double) {
+      const GLdouble* v = u.doubles.data();
+      switch (u.components) {
+        case 1: gl_.Uniform1dv(loc, count, v); break;
+        case 2: gl_.Uniform2dv(loc, count, v); break;
+        case 3: gl_.Uniform3dv(loc, count, v); break;
+        default: gl_.Uniform4dv(loc, count, v); break;
+      }
+    } else if (u.is_int) {
       const GLint* v = u.ints.data();
       switch (u.components) {
         case 1: gl_.Uniform1iv(loc, count, v); break;

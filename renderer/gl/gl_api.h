@@ -39,7 +39,9 @@ class Platform;
   X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v) X(PFNGLQUERYCOUNTERPROC, QueryCounter)  \
   X(PFNGLDEPTHFUNCPROC, DepthFunc) X(PFNGLDEPTHMASKPROC, DepthMask)                          \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv) X(PFNGLCOLORMASKIPROC, ColorMaski)                \
-  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced) X(PFNGLFLUSHPROC, Flush)
+  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced) X(PFNGLFLUSHPROC, Flush)             \
+  X(PFNGLUNIFORM1DVPROC, Uniform1dv) X(PFNGLUNIFORM2DVPROC, Uniform2dv)                      \
+  X(PFNGLUNIFORM3DVPROC, Uniform3dv) X(PFNGLUNIFORM4DVPROC, Uniform4dv)
 
 /// Function table for one context. Members are named like GL without the `gl` prefix.
 struct GlApi {

@@ -61,6 +61,24 @@ TEST(BetterMethods, CurvedSolidsAgreeWithTheCpuReference) {
   }
 }
 
+TEST(BetterMethods, DoublePrecisionPlanesIsCloserToTheOracle) {
+  // Every pixel ray of the tetrahedron example: fp64 clipping leaves only the rounding of
+  // t to float (max |Δt| ~1e-7), below the float32 clip's error.
+  std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/tetrahedron.json");
+  nlohmann::json scene = nlohmann::json::parse(in);
+  scene["image"] = {{"width", 96}, {"height", 72}};
+  scene["method"] = "planes";
+  AccuracyOptions options;
+  options.method = Method::Planes;
+  const AccuracyReport single = run_accuracy(device(), parse_scene(scene), options);
+  scene["method_options"] = {{"precision", "double"}};
+  const AccuracyReport dual = run_accuracy(device(), parse_scene(scene), options);
+  EXPECT_GT(dual.hits_reference, 400);
+  EXPECT_EQ(dual.tally.wrong, 0);
+  EXPECT_LE(dual.t_error.max, 2e-7);
+  EXPECT_LT(dual.t_error.max, single.t_error.max);
+}
+
 TEST(BetterMethods, TessellationBaselineConvergesAsOneOverNSquared) {
   // The baseline of the speed-versus-accuracy chart: flat faces are exact at N = 1 (against
   // the exact oracle); on a curved face the chord error falls as 1/N², so 4x the quads per

@@ -138,6 +138,28 @@ TEST(Methods, TessellateMatchesPlanesOnAFacetedSolid) {
   EXPECT_LE(differ, 4);  // pixel centres exactly on the silhouette
 }
 
+TEST(Methods, PlanesClipsInDoublePrecisionWhenAsked) {
+  // The paper's example: t_in = 9/22, t_out = 12/19. With fp64 clipping the only error left
+  // is rounding t to float: the answers are the floats nearest to the exact values (the
+  // float32 clip misses t_in by one ulp).
+  json request = {{"solid", paper_solid()}, {"segments", {{{7, 5, 4}, {0, 1, 2}}}}, {"method", "planes"},
+                  {"method_options", {{"precision", "double"}}}};
+  const auto hits = intersect_hits(device(), parse_intersect_request(request));
+  ASSERT_TRUE(hits[0].hit);
+  EXPECT_EQ(static_cast<float>(hits[0].t_in), static_cast<float>(9.0 / 22.0));
+  EXPECT_EQ(static_cast<float>(hits[0].t_out), static_cast<float>(12.0 / 19.0));
+  request["method"] = "newton";  // the other methods evaluate weights: no fp64 sin/cos in GLSL
+  try {
+    intersect_hits(device(), parse_intersect_request(request));
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.path(), "method_options.precision");
+    EXPECT_EQ(e.kind(), "not_renderable");
+  }
+  request["method_options"]["precision"] = "half";
+  EXPECT_THROW(parse_intersect_request(request), UserError);
+}
+
 TEST(Methods, TessellateIsForImagesOnly) {
   try {
     run(paper_solid(), {{{0, 0, 0}, {1, 1, 1}}}, "tessellate");
