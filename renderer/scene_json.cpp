@@ -188,8 +188,8 @@ MethodOptions parse_method_options(const json& value, const std::string& path) {
   return o;
 }
 
-// tessellate draws 12 N² triangles per solid: bounded before any GL work.
-void check_tessellation_budget(const Scene& scene) {
+// tessellate draws 12 N² triangles per solid (bounded before any GL work), one sample per pixel.
+void check_tessellate_options(const Scene& scene) {
   const long long n = scene.method_options.tessellation;
   const long long triangles = 12 * n * n * static_cast<long long>(scene.solids.size());
   if (scene.method == Method::Tessellate && triangles > kMaxTessellationTriangles)
@@ -280,7 +280,7 @@ Scene parse_scene(const json& request) {
   if (request.contains("image")) scene.image = parse_image(request["image"], "image");
   if (request.contains("method")) scene.method = parse_method(request["method"], "method");
   if (request.contains("method_options")) scene.method_options = parse_method_options(request["method_options"], "method_options");
-  check_tessellation_budget(scene);
+  check_tessellate_options(scene);
   if (request.contains("light")) {
     require_object(request["light"], "light", {"direction"});
     if (request["light"].contains("direction")) {

@@ -7,6 +7,7 @@
 #include <malloc.h>
 #endif
 #include <limits>
+#include <optional>
 
 #include "renderer/error.h"
 #include "renderer/gl/glsl_validate.h"
@@ -227,45 +228,44 @@ std::uint64_t Driver::elapsed_ns(const GLuint* pair) {
   return t1 > t0 ? t1 - t0 : 0;
 }
 
-std::uint64_t Driver::timed(const std::function<void()>& commands) {
-  // Timestamps around the commands (llvmpipe 22.3 reports GL_TIME_ELAPSED as a timestamp).
-  gl_.QueryCounter(queries_[0], GL_TIMESTAMP);
-  commands();
-  gl_.QueryCounter(queries_[1], GL_TIMESTAMP);
-  return elapsed_ns(queries_);
+namespace {
+// Whether a draw must stop now, and if so whether for its deadline (else cancelled).
+std::optional<bool> stop_requested(const StopToken& stop) {
+  if (stop.cancel && stop.cancel->load()) return false;
+  if (stop.deadline && Clock::now() > *stop.deadline) return true;
+  return std::nullopt;
 }
+}  // namespace
 
 std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) {
   // Two tiles in flight: tile k is queued and flushed before the wait for tile k-1, so the
   // GPU (llvmpipe's threads) does not idle while the CPU checks the stop token. A stop
   // throws after the tile in flight; at most one more tile runs than was needed.
+  // Timestamps around each tile (llvmpipe 22.3 reports GL_TIME_ELAPSED as a timestamp).
+  auto pair_of = [this](int tile_index) { return &queries_[2 * (tile_index % 2)]; };
   gl_.Enable(GL_SCISSOR_TEST);
   std::uint64_t gpu_ns = 0;
   const int tile = std::max(16, plan.tile_size);
   int issued = 0;
-  auto finish = [&](bool wait_last) {
-    if (issued > 0 && wait_last) gpu_ns += elapsed_ns(&queries_[2 * ((issued - 1) % 2)]);
-    gl_.Disable(GL_SCISSOR_TEST);
-  };
   for (int y = 0; y < plan.height; y += tile) {
     for (int x = 0; x < plan.width; x += tile) {
-      const bool cancelled = stop.cancel && stop.cancel->load();
-      const bool late = stop.deadline && Clock::now() > *stop.deadline;
-      if (cancelled || late) {
-        finish(true);
-        throw DrawCancelled(!cancelled);
+      if (const std::optional<bool> deadline = stop_requested(stop)) {
+        if (issued > 0) elapsed_ns(pair_of(issued - 1));  // let the tile in flight finish
+        gl_.Disable(GL_SCISSOR_TEST);
+        throw DrawCancelled(*deadline);
       }
-      GLuint* pair = &queries_[2 * (issued % 2)];
+      GLuint* pair = pair_of(issued);
       gl_.Scissor(x, y, std::min(tile, plan.width - x), std::min(tile, plan.height - y));
       gl_.QueryCounter(pair[0], GL_TIMESTAMP);
       gl_.DrawArrays(GL_TRIANGLES, 0, 3);
       gl_.QueryCounter(pair[1], GL_TIMESTAMP);
       gl_.Flush();
-      if (issued > 0) gpu_ns += elapsed_ns(&queries_[2 * ((issued - 1) % 2)]);
+      if (issued > 0) gpu_ns += elapsed_ns(pair_of(issued - 1));
       ++issued;
     }
   }
-  finish(true);
+  if (issued > 0) gpu_ns += elapsed_ns(pair_of(issued - 1));
+  gl_.Disable(GL_SCISSOR_TEST);
   return gpu_ns;
 }
 
@@ -295,9 +295,7 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& s
   gl_.Enable(GL_DEPTH_TEST);
   gl_.DepthMask(GL_TRUE);
   std::uint64_t gpu_ns = 0;
-  for (int pass = 0; pass < 2; ++pass) {
-    if (stop.cancel && stop.cancel->load()) break;
-    if (stop.deadline && Clock::now() > *stop.deadline) break;
+  for (int pass = 0; pass < 2 && !stop_requested(stop); ++pass) {
     const float far_depth = pass == 0 ? 1.0f : 0.0f;
     gl_.ClearBufferfv(GL_DEPTH, 0, &far_depth);
     gl_.DepthFunc(pass == 0 ? GL_LESS : GL_GREATER);
@@ -306,12 +304,14 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& s
       if (pass == 0) gl_.ColorMaski(i, i != 4, i != 4, i != 4, i != 4);
       else gl_.ColorMaski(i, m[0], m[1], m[2], m[3]);
     }
-    gpu_ns += timed([&] { gl_.DrawArraysInstanced(GL_TRIANGLES, 0, plan.vertex_count, plan.instances); });
+    gl_.QueryCounter(queries_[0], GL_TIMESTAMP);
+    gl_.DrawArraysInstanced(GL_TRIANGLES, 0, plan.vertex_count, plan.instances);
+    gl_.QueryCounter(queries_[1], GL_TIMESTAMP);
+    gpu_ns += elapsed_ns(queries_);
   }
   for (int i = 0; i < kTargets; ++i) gl_.ColorMaski(i, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   gl_.Disable(GL_DEPTH_TEST);
-  if (stop.cancel && stop.cancel->load()) throw DrawCancelled(false);
-  if (stop.deadline && Clock::now() > *stop.deadline) throw DrawCancelled(true);
+  if (const std::optional<bool> deadline = stop_requested(stop)) throw DrawCancelled(*deadline);
   return gpu_ns;
 }
 

@@ -4,7 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -60,7 +59,6 @@ class Driver {
   void check(const char* what);
   std::uint64_t draw_tiles(const RenderPlan& plan, const StopToken& stop);
   std::uint64_t draw_rasterized(const RenderPlan& plan, const StopToken& stop);
-  std::uint64_t timed(const std::function<void()>& commands);
   std::uint64_t elapsed_ns(const GLuint* pair);  // waits for the pair's second timestamp
 
   std::unique_ptr<Platform> platform_;
