@@ -170,11 +170,12 @@ int main(int argc, char** argv) {
                     {"readback_ms", median(readback)},
                     {"encode_ms", encode_ms},
                     {"mrays_per_s", double(w) * h / render_ms / 1000.0},
+                    {"shaded_fraction", double(last.stats.shaded_pixels) / (double(w) * h)},
                     {"renderer", device.renderer()},
                     {"accuracy", accuracy}};
-        std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  t_err_max %s\n", name.c_str(), w,
-                     h, c.label.c_str(), sweep_text(c).c_str(),
-                     render_ms, row["mrays_per_s"].get<double>(),
+        std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  shaded %3.0f %%  t_err_max %s\n",
+                     name.c_str(), w, h, c.label.c_str(), sweep_text(c).c_str(),
+                     render_ms, row["mrays_per_s"].get<double>(), 100.0 * row["shaded_fraction"].get<double>(),
                      accuracy.is_null() ? "-" : accuracy["depth"]["t"]["max"].dump().c_str());
         rows.push_back(row);
       }

@@ -22,6 +22,7 @@ void main() {
 )";
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
   plan.tile_size = 1 << 14;  // the floor: one tile, no waiting between tiles
+  plan.footprint.reset();  // and every pixel of the image
   return plan;
 }
 

@@ -94,4 +94,35 @@ FaceAnalysis analyze_faces(const Solid& solid) {
   return a;
 }
 
+std::vector<glm::dvec3> polytope_corners(const std::vector<FacePlane>& planes, const Bounds& box) {
+  std::vector<FacePlane> all = planes;
+  for (int axis = 0; axis < 3; ++axis) {
+    FacePlane high, low;
+    high.normal[axis] = 1.0;
+    high.offset = box.hi[axis];
+    low.normal[axis] = -1.0;
+    low.offset = -box.lo[axis];
+    all.push_back(high);
+    all.push_back(low);
+  }
+  const double size = std::max(glm::length(box.hi - box.lo), 1e-300);
+  const double slack = kTolerance * size;
+  std::vector<glm::dvec3> corners;
+  const std::size_t n = all.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        const glm::dvec3 &a = all[i].normal, &b = all[j].normal, &c = all[k].normal;
+        const glm::dvec3 bc = glm::cross(b, c), ca = glm::cross(c, a), ab = glm::cross(a, b);
+        const double det = glm::dot(a, bc);
+        if (!(std::abs(det) > 1e-12 * glm::length(a) * glm::length(b) * glm::length(c))) continue;
+        const glm::dvec3 x = (all[i].offset * bc + all[j].offset * ca + all[k].offset * ab) / det;
+        const bool inside = std::all_of(all.begin(), all.end(), [&](const FacePlane& p) {
+          return glm::dot(p.normal, x) <= p.offset + slack * glm::length(p.normal);
+        });
+        if (inside) corners.push_back(x);
+      }
+  return corners;
+}
+
 }  // namespace tpps

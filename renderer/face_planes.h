@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "renderer/scene.h"
+#include "renderer/solid_checks.h"
 
 namespace tpps {
 
@@ -29,5 +30,10 @@ struct FaceAnalysis {
 /// Samples each face on a grid; planar within 1e-9 of the solid's size; convex when every
 /// sampled boundary point lies inside every face plane.
 FaceAnalysis analyze_faces(const Solid& solid);
+
+/// Corners of the convex polytope {x : dot(normal, x) <= offset for every plane} ∩ `box`,
+/// from every triple of planes (the box's six sides among them), in double precision: what
+/// the `planes` method can hit, for the screen footprint. Empty when the set is empty.
+std::vector<glm::dvec3> polytope_corners(const std::vector<FacePlane>& planes, const Bounds& box);
 
 }  // namespace tpps

@@ -23,6 +23,7 @@ struct DrawStats {
   double render_ms = 0.0;    // wall time of the tiles (glFinish after each)
   double gpu_ms = 0.0;       // GL timestamps around the draws
   double readback_ms = 0.0;
+  long long shaded_pixels = 0;  // pixels the fragment program ran for (the screen footprint)
   bool cache_hit = false;
   std::string renderer;      // GL_RENDERER
   std::string backend;       // egl-device, egl-surfaceless, osmesa

@@ -94,6 +94,7 @@ nlohmann::json intersect_segments(RenderDevice& device, const IntersectRequest& 
 nlohmann::json stats_json(const RenderOutput& o) {
   return {{"method", to_string(o.method)},     {"compile_ms", o.stats.compile_ms}, {"render_ms", o.stats.render_ms},
           {"gpu_ms", o.stats.gpu_ms},         {"readback_ms", o.stats.readback_ms},
+          {"shaded_pixels", o.stats.shaded_pixels},
           {"encode_ms", o.encode_ms},         {"plan_ms", o.plan_ms},
           {"total_ms", o.total_ms},           {"cache_hit", o.stats.cache_hit},
           {"renderer", o.stats.renderer},     {"backend", o.stats.backend}};

@@ -56,6 +56,9 @@ void append(std::vector<float>& out, const glm::dvec3& v) {
 struct Program {
   ShaderFeatures features;
   glm::dvec3 origin{0.0};
+  std::vector<Bounds> bounds;  // per solid, world coordinates
+  /// Per solid, the corners of a convex set holding all it can hit (screen footprint).
+  std::vector<std::vector<glm::dvec3>> hit_shapes;
   std::vector<UniformValue> uniforms;
 };
 
@@ -67,7 +70,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   const bool fd = method == Method::NewtonFd;
   f.derivatives = !fd;
   f.bounds = !fd;
-  std::vector<Bounds> bounds;
+  std::vector<Bounds>& bounds = prog.bounds;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const Solid& s : solids) {
     bounds.push_back(sampled_bounds(s));
@@ -109,6 +112,15 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
       prog.uniforms.push_back(floats("u_planes", 4, std::vector<float>(planes.begin(), planes.end())));
     }
     prog.uniforms.push_back(ints("u_plane_face", 1, std::move(plane_faces)));
+  }
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    if (method == Method::Planes) {
+      prog.hit_shapes.push_back(polytope_corners(faces[i].planes, bounds[i]));
+      continue;
+    }
+    const Bounds& b = bounds[i];
+    std::vector<glm::dvec3>& box = prog.hit_shapes.emplace_back();
+    for (int c = 0; c < 8; ++c) box.emplace_back(c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z);
   }
   std::vector<float> points, colors, blo, bhi;
   for (std::size_t i = 0; i < solids.size(); ++i) {
@@ -187,6 +199,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   plan.tile_size = tile_size_for(method) / variant.samples_per_axis;
   plan.outputs = outputs;
   plan.flip_rows = true;
+  if (prog.features.bounds && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);
   auto& u = plan.uniforms;
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
   u.push_back(floats("u_eye", 3, vec3f(cam.eye - prog.origin)));

@@ -2,11 +2,13 @@
 // RenderPlan: everything derived once per request on the CPU — program source (the cache
 // key), uniform values, target size, and (intersect mode) the segments to trace.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "renderer/camera.h"
 #include "renderer/scene.h"
+#include "renderer/screen_footprint.h"
 
 namespace tpps {
 
@@ -51,6 +53,9 @@ struct RenderPlan {
   /// draws `vertex_count` vertices for each of `instances` solids, in two depth passes.
   bool rasterized = false;
   int vertex_count = 3, instances = 1;
+  /// Ray methods with bounds: only pixels inside it can meet a solid; the rest of the image is
+  /// cleared to the miss values (what main.glsl writes there). Unset: the whole image.
+  std::optional<ScreenFootprint> footprint;
 };
 
 /// Plan for an image of `scene`; `outputs` selects the channels to read back.

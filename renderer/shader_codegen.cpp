@@ -143,7 +143,7 @@ std::string assemble_fragment_program(const std::vector<Solid>& solids, Method m
 }
 
 std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features) {
-  if (!method_info(method).rasterized) return shader_file("fullscreen.vert.glsl");
+  if (!method_info(method).rasterized) return shader_file("footprint.vert.glsl");
   return "#version 450 core\n" + generate_solids_glsl(solids, features) + shader_file("face_param.glsl") + "\n" +
          shader_file("tessellate.vert.glsl");
 }

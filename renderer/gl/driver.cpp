@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -221,6 +222,21 @@ void Driver::set_uniforms(GLuint program, const RenderPlan& plan) {
   check("setting uniforms");
 }
 
+void Driver::set_footprint(GLuint program, const RenderPlan& plan) {
+  const GLint count_loc = gl_.GetUniformLocation(program, "u_footprint_count");
+  if (count_loc < 0) return;  // a rasterized method's vertex program
+  std::vector<GLfloat> ndc;
+  if (plan.footprint)
+    for (const glm::dvec2& p : plan.footprint->polygon) {
+      ndc.push_back(static_cast<GLfloat>(2.0 * p.x / plan.width - 1.0));
+      ndc.push_back(static_cast<GLfloat>(2.0 * p.y / plan.height - 1.0));
+    }
+  gl_.Uniform1i(count_loc, static_cast<GLint>(ndc.size() / 2));
+  if (GLint loc = gl_.GetUniformLocation(program, "u_footprint"); loc >= 0 && !ndc.empty())
+    gl_.Uniform2fv(loc, static_cast<GLsizei>(ndc.size() / 2), ndc.data());
+  check("setting the footprint");
+}
+
 std::uint64_t Driver::elapsed_ns(const GLuint* pair) {
   GLuint64 t0 = 0, t1 = 0;
   gl_.GetQueryObjectui64v(pair[1], GL_QUERY_RESULT, &t1);  // waits: the commands are done
@@ -237,27 +253,50 @@ std::optional<bool> stop_requested(const StopToken& stop) {
 }
 }  // namespace
 
+namespace {
+// The plan's u_background (transparent black when it has none).
+std::array<float, 4> background_of(const RenderPlan& plan) {
+  for (const UniformValue& u : plan.uniforms)
+    if (u.name == "u_background" && u.floats.size() == 4) return {u.floats[0], u.floats[1], u.floats[2], u.floats[3]};
+  return {0, 0, 0, 0};
+}
+}  // namespace
+
+void Driver::clear_to_miss(const RenderPlan& plan) {
+  // What main.glsl writes for a segment that misses every solid's bounds (0 iterations).
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::array<float, 4> bg = background_of(plan);
+  const float clear[kTargets][4] = {
+      {bg[0], bg[1], bg[2], bg[3]},
+      {inf, -1, -1, -1}, {0, 0, 0, 0}, {0, 0, 0, -1}, {0, 0, 0, -1}, {-1, -1, -1, -1}, {-1, -1, -1, 0}};
+  for (int i = 0; i < kTargets; ++i) gl_.ClearBufferfv(GL_COLOR, i, clear[i]);
+}
+
 std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) {
   // Two tiles in flight: tile k is queued and flushed before the wait for tile k-1, so the
   // GPU (llvmpipe's threads) does not idle while the CPU checks the stop token. A stop
   // throws after the tile in flight; at most one more tile runs than was needed.
   // Timestamps around each tile (llvmpipe 22.3 reports GL_TIME_ELAPSED as a timestamp).
   auto pair_of = [this](int tile_index) { return &queries_[2 * (tile_index % 2)]; };
+  // Outside the plan's footprint no segment meets a solid: clear there, shade only inside.
+  const PixelRect area = plan.footprint ? plan.footprint->rect : PixelRect{0, 0, plan.width, plan.height};
+  const GLsizei vertices = plan.footprint ? 3 * static_cast<GLsizei>(plan.footprint->polygon.size() - 2) : 3;
+  if (plan.footprint) clear_to_miss(plan);
   gl_.Enable(GL_SCISSOR_TEST);
   std::uint64_t gpu_ns = 0;
   const int tile = std::max(16, plan.tile_size);
   int issued = 0;
-  for (int y = 0; y < plan.height; y += tile) {
-    for (int x = 0; x < plan.width; x += tile) {
+  for (int y = area.y; y < area.y + area.height; y += tile) {
+    for (int x = area.x; x < area.x + area.width; x += tile) {
       if (const std::optional<bool> deadline = stop_requested(stop)) {
         if (issued > 0) elapsed_ns(pair_of(issued - 1));  // let the tile in flight finish
         gl_.Disable(GL_SCISSOR_TEST);
         throw DrawCancelled(*deadline);
       }
       GLuint* pair = pair_of(issued);
-      gl_.Scissor(x, y, std::min(tile, plan.width - x), std::min(tile, plan.height - y));
+      gl_.Scissor(x, y, std::min(tile, area.x + area.width - x), std::min(tile, area.y + area.height - y));
       gl_.QueryCounter(pair[0], GL_TIMESTAMP);
-      gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+      gl_.DrawArrays(GL_TRIANGLES, 0, vertices);
       gl_.QueryCounter(pair[1], GL_TIMESTAMP);
       gl_.Flush();
       if (issued > 0) gpu_ns += elapsed_ns(pair_of(issued - 1));
@@ -269,23 +308,8 @@ std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) 
   return gpu_ns;
 }
 
-namespace {
-// The plan's u_background (transparent black when it has none).
-std::array<float, 4> background_of(const RenderPlan& plan) {
-  for (const UniformValue& u : plan.uniforms)
-    if (u.name == "u_background" && u.floats.size() == 4) return {u.floats[0], u.floats[1], u.floats[2], u.floats[3]};
-  return {0, 0, 0, 0};
-}
-}  // namespace
-
 std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& stop) {
-  // What a miss leaves in each target (main.glsl writes the same for rays that miss).
-  const float inf = std::numeric_limits<float>::infinity();
-  const std::array<float, 4> bg = background_of(plan);
-  const float clear[kTargets][4] = {
-      {bg[0], bg[1], bg[2], bg[3]},
-      {inf, -1, -1, -1}, {0, 0, 0, 0}, {0, 0, 0, -1}, {0, 0, 0, -1}, {-1, -1, -1, -1}, {-1, -1, -1, 0}};
-  for (int i = 0; i < kTargets; ++i) gl_.ClearBufferfv(GL_COLOR, i, clear[i]);
+  clear_to_miss(plan);  // pixels no triangle covers
   // Channels each pass may write: the nearest surface everything but the exit; the farthest
   // only the exit (target 4), t_out (target 1 .z) and the first interval's end (target 5 .x).
   const bool exit_pass[kTargets][4] = {{false, false, false, false}, {false, false, true, false},
@@ -323,6 +347,7 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   upload_segments(plan);
   gl_.UseProgram(program);
   set_uniforms(program, plan);
+  set_footprint(program, plan);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
   {  // draw only into the targets this plan reads back (fewer stores per fragment)
     GLenum buffers[kTargets];
@@ -336,6 +361,8 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   gl_.Viewport(0, 0, plan.width, plan.height);
   const auto start = Clock::now();
   const std::uint64_t gpu_ns = plan.rasterized ? draw_rasterized(plan, stop) : draw_tiles(plan, stop);
+  const double whole = static_cast<double>(plan.width) * plan.height;
+  stats.shaded_pixels = plan.rasterized ? 0 : std::llround(plan.footprint ? std::min(plan.footprint->area(), whole) : whole);
   gl_.Finish();
   stats.render_ms = ms_since(start);
   stats.gpu_ms = static_cast<double>(gpu_ns) / 1e6;

@@ -56,7 +56,9 @@ class Driver {
   void ensure_targets(int width, int height);
   void upload_segments(const RenderPlan& plan);
   void set_uniforms(GLuint program, const RenderPlan& plan);
+  void set_footprint(GLuint program, const RenderPlan& plan);  // footprint.vert.glsl's polygon
   void check(const char* what);
+  void clear_to_miss(const RenderPlan& plan);  // every target to what a missing segment writes
   std::uint64_t draw_tiles(const RenderPlan& plan, const StopToken& stop);
   std::uint64_t draw_rasterized(const RenderPlan& plan, const StopToken& stop);
   std::uint64_t elapsed_ns(const GLuint* pair);  // waits for the pair's second timestamp
