@@ -2,6 +2,7 @@
 // read-back and encode times, Mrays/s, and depth error against the exact oracle (faceted
 // scenes). Writes JSON rows; bench/plot.py draws the charts.
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -61,6 +62,12 @@ std::string sweep_text(const Config& c) {
   if (c.sweep == "delta") return "delta=" + std::to_string(c.delta);
   if (c.sweep == "tessellation") return "N=" + std::to_string(c.tessellation);
   return c.sweep + "=" + std::to_string(c.max_iterations);
+}
+
+// "28 %" of the image shaded by the fragment program, "-" for rasterized methods.
+std::string shaded_text(const json& fraction) {
+  if (fraction.is_null()) return "-";
+  return std::to_string(static_cast<int>(std::lround(100.0 * fraction.get<double>()))) + " %";
 }
 
 double median(std::vector<double> v) {
@@ -170,12 +177,12 @@ int main(int argc, char** argv) {
                     {"readback_ms", median(readback)},
                     {"encode_ms", encode_ms},
                     {"mrays_per_s", double(w) * h / render_ms / 1000.0},
-                    {"shaded_fraction", double(last.stats.shaded_pixels) / (double(w) * h)},
+                    {"shaded_fraction", plan.rasterized ? json(nullptr) : json(double(last.stats.shaded_pixels) / (double(w) * h))},
                     {"renderer", device.renderer()},
                     {"accuracy", accuracy}};
-        std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  shaded %3.0f %%  t_err_max %s\n",
+        std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  shaded %5s  t_err_max %s\n",
                      name.c_str(), w, h, c.label.c_str(), sweep_text(c).c_str(),
-                     render_ms, row["mrays_per_s"].get<double>(), 100.0 * row["shaded_fraction"].get<double>(),
+                     render_ms, row["mrays_per_s"].get<double>(), shaded_text(row["shaded_fraction"]).c_str(),
                      accuracy.is_null() ? "-" : accuracy["depth"]["t"]["max"].dump().c_str());
         rows.push_back(row);
       }

@@ -45,11 +45,15 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
     for (int k = 0; k < nseeds; ++k) {
       vec3 r, n, inward;
       if (!face_root(solid, face, k, P, D, span, curved, r, n, inward, h.iterations)) continue;
+      // The same crossing found twice (faces meeting at an edge, several seeds): equal t and
+      // no opposite direction. An entry and an exit close together are a short chord (a
+      // sliver crossed near its thin edge) and both stay.
+      int dir = crossing_direction(n, inward, D);
       bool duplicate = false;
-      for (int j = 0; j < nroots; ++j) duplicate = duplicate || abs(rt[j] - r.z) < 1e-6;
+      for (int j = 0; j < nroots; ++j)
+        duplicate = duplicate || (abs(rt[j] - r.z) < 1e-6 && dir * rdir[j] >= 0);
       if (duplicate || nroots == kMaxRoots) continue;
       vec3 uvw = face_uvw(face, r.xy);
-      int dir = crossing_direction(n, inward, D);
       int j = nroots++;
       while (j > 0 && rt[j - 1] > r.z) {
         rt[j] = rt[j - 1];
@@ -62,6 +66,26 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       rface[j] = face;
       ruvw[j] = uvw;
       rdir[j] = dir;
+    }
+  }
+  // An unmatched crossing at an end where the segment runs on past the bounds (an entry with
+  // no exit after it, an exit with no entry before it) is either spurious — a root the
+  // watertight band accepts just beyond a face's edge, near a vertex — or its partner was
+  // missed; the class of the piece beyond it decides.
+  if (nroots > 0 && rdir[nroots - 1] > 0 && span.y < 1.0) {
+    vec3 q = ruvw[nroots - 1];
+    if (!inside_at(solid, P, D, 0.5 * (rt[nroots - 1] + span.y), q, h.iterations)) --nroots;
+  }
+  if (nroots > 0 && rdir[0] < 0 && span.x > 0.0) {
+    vec3 q = ruvw[0];
+    if (!inside_at(solid, P, D, 0.5 * (span.x + rt[0]), q, h.iterations)) {
+      for (int j = 1; j < nroots; ++j) {
+        rt[j - 1] = rt[j];
+        rface[j - 1] = rface[j];
+        ruvw[j - 1] = ruvw[j];
+        rdir[j - 1] = rdir[j];
+      }
+      --nroots;
     }
   }
   // 2. Fast path: every root's crossing direction is known and they alternate (leave first

@@ -1,8 +1,7 @@
-// Issue 5's bar: newton and planes make zero wrong results on the stability suite (ambiguous
-// cases allowed), march stays at or below its recorded count, nothing is NaN, and generic
-// rays agree with the oracle to 1e-5 in t.
+// Issue 5's bar: newton, planes and march make zero wrong results on the stability suite
+// (ambiguous cases allowed), nothing is NaN, and generic rays agree with the oracle to 1e-5
+// in t.
 #include <fstream>
-#include <map>
 
 #include <gtest/gtest.h>
 
@@ -21,20 +20,20 @@ namespace {
 using testing::device;
 
 TEST(BetterMethods, StabilitySuiteAgainstTheOracle) {
-  // Recorded wrong counts for march (seed 1, 2048 segments over 8 solids per family): two
-  // sliver segments whose chord Newton's face roots miss (see README, accuracy).
-  const std::map<std::string, long> march_recorded = {{"sliver", 4}};
-  const auto rows = run_stability(device(), stability_families(1), {Method::Newton, Method::Planes, Method::March});
-  ASSERT_EQ(rows.size(), 36u);
-  for (const StabilityRow& row : rows) {
-    SCOPED_TRACE(row.family + " / " + to_string(row.method));
-    EXPECT_EQ(row.tally.segments, 2048);
-    EXPECT_EQ(row.tally.non_finite, 0);
-    long allowed = 0;
-    if (row.method == Method::March && march_recorded.count(row.family)) allowed = march_recorded.at(row.family);
-    EXPECT_LE(row.tally.wrong, allowed);
-    if (row.family == "generic" || row.family == "offset-1e4" || row.family == "scaled-1e-4") {
-      EXPECT_LE(row.tally.max_t_error, 1e-5);
+  // Zero wrong for every family and method (ambiguous cases allowed). Seed 5 holds a grazing
+  // ray near a vertex on which march once took a band-accepted root beyond a face's edge for
+  // an entry; seed 1 a sliver chord whose two roots march once merged as one.
+  for (std::uint64_t seed : {1u, 5u}) {
+    const auto rows = run_stability(device(), stability_families(seed), {Method::Newton, Method::Planes, Method::March});
+    ASSERT_EQ(rows.size(), 36u);
+    for (const StabilityRow& row : rows) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + ": " + row.family + " / " + to_string(row.method));
+      EXPECT_EQ(row.tally.segments, 2048);
+      EXPECT_EQ(row.tally.non_finite, 0);
+      EXPECT_EQ(row.tally.wrong, 0);
+      if (row.family == "generic" || row.family == "offset-1e4" || row.family == "scaled-1e-4" || row.family == "sliver") {
+        EXPECT_LE(row.tally.max_t_error, 1e-5);
+      }
     }
   }
 }
