@@ -69,7 +69,9 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   ShaderFeatures& f = prog.features;
   const bool fd = method == Method::NewtonFd;
   f.derivatives = !fd;
-  f.bounds = !fd;
+  // Bounding boxes skip the solver for rays that miss them; the planes clip needs no such
+  // test (a ray that misses the polytope leaves the plane loop early anyway).
+  f.bounds = !fd && method != Method::Planes;
   std::vector<Bounds>& bounds = prog.bounds;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const Solid& s : solids) {
@@ -113,7 +115,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
     }
     prog.uniforms.push_back(ints("u_plane_face", 1, std::move(plane_faces)));
   }
-  for (std::size_t i = 0; i < solids.size(); ++i) {
+  for (std::size_t i = 0; i < solids.size() && (f.bounds || f.planes); ++i) {
     if (method == Method::Planes) {
       prog.hit_shapes.push_back(polytope_corners(faces[i].planes, bounds[i]));
       continue;
@@ -199,7 +201,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   plan.tile_size = tile_size_for(method) / variant.samples_per_axis;
   plan.outputs = outputs;
   plan.flip_rows = true;
-  if (prog.features.bounds && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);
+  if (!prog.hit_shapes.empty() && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);
   auto& u = plan.uniforms;
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
   u.push_back(floats("u_eye", 3, vec3f(cam.eye - prog.origin)));
