@@ -49,12 +49,14 @@ struct RenderPlan {
   /// GPU, so cheap methods get larger tiles (plan_render picks by method).
   int tile_size = 256;
   Method method = Method::NewtonFd;
-  /// Ray methods draw one full-viewport triangle per tile; a rasterized method (tessellate)
-  /// draws `vertex_count` vertices for each of `instances` solids, in two depth passes.
+  /// Ray methods draw their footprint polygon (or one full-viewport triangle) per tile; a
+  /// rasterized method (tessellate) draws `vertex_count` vertices for each of `instances`
+  /// solids, in two depth passes.
   bool rasterized = false;
   int vertex_count = 3, instances = 1;
-  /// Ray methods with bounds: only pixels inside it can meet a solid; the rest of the image is
-  /// cleared to the miss values (what main.glsl writes there). Unset: the whole image.
+  /// Camera images of ray methods with bounds (or planes): only pixels inside it can meet a
+  /// solid; the rest is cleared to the miss values (what main.glsl writes there). Unset: the
+  /// whole image (intersect mode, newton-fd, an eye at a solid's bounds).
   std::optional<ScreenFootprint> footprint;
 };
 

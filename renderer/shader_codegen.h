@@ -39,7 +39,8 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
                                       const ShaderFeatures& features);
 
-/// The vertex program: a full-viewport triangle for the ray methods; for a rasterized
+/// The vertex program: the screen footprint's triangle fan or a full-viewport triangle for
+/// the ray methods (footprint.vert.glsl); for a rasterized
 /// method (tessellate) the generated solids and the tessellating vertex stage.
 std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features);
 
