@@ -3,9 +3,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 #include <iostream>
 
@@ -43,11 +40,6 @@ int wait_for_stop_signal() {
 }
 
 int run_serve(ServeArgs& a) {
-#ifdef __GLIBC__
-  // Two malloc arenas, not 8 per core: each HTTP thread would get its own otherwise, and the
-  // pages freed after a request scatter over them (long-run RSS growth in bench/soak.py).
-  mallopt(M_ARENA_MAX, 2);
-#endif
   a.options.platform = backend_options(a.backend);
   a.options.log = &std::cerr;
   if (::pipe(g_stop_pipe) != 0) throw InternalError("cannot create the stop-signal pipe");
