@@ -280,7 +280,8 @@ std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) 
   auto pair_of = [this](int tile_index) { return &queries_[2 * (tile_index % 2)]; };
   // Outside the plan's footprint no segment meets a solid: clear there, shade only inside.
   const PixelRect area = plan.footprint ? plan.footprint->rect : PixelRect{0, 0, plan.width, plan.height};
-  const GLsizei vertices = plan.footprint ? 3 * static_cast<GLsizei>(plan.footprint->polygon.size() - 2) : 3;
+  const std::size_t corners = plan.footprint ? plan.footprint->polygon.size() : 0;
+  const GLsizei vertices = corners >= 3 ? 3 * static_cast<GLsizei>(corners - 2) : 3;  // (an empty footprint draws nothing)
   if (plan.footprint) clear_to_miss(plan);
   gl_.Enable(GL_SCISSOR_TEST);
   std::uint64_t gpu_ns = 0;

@@ -75,5 +75,25 @@ TEST(FootprintRender, OrthographicPrismOffCentre) {
   expect_footprint_invisible(request, "planes", 0.6);
 }
 
+TEST(FootprintRender, NothingOnScreenIsTheClearedImage) {
+  json request = example("tetrahedron");
+  request["camera"] = {{"eye", {-20, -10, 2}}, {"target", {-20, 30, 2}}};  // in front, off to the side
+  request["method"] = "planes";
+  request["image"]["width"] = 64;
+  request["image"]["height"] = 48;
+  const RenderPlan with = plan_render(parse_scene(request), kOutAll);
+  ASSERT_TRUE(with.footprint.has_value());
+  EXPECT_TRUE(with.footprint->polygon.empty());
+  EXPECT_TRUE(with.footprint->rect.empty());
+  RenderPlan without = with;
+  without.footprint.reset();
+  const DrawResult a = testing::device().draw(with), b = testing::device().draw(without);
+  EXPECT_EQ(a.stats.shaded_pixels, 0);
+  expect_same(a.frame.color, b.frame.color, "colour", 64, 4);
+  expect_same(a.frame.depth, b.frame.depth, "depth", 64, 4);
+  expect_same(a.frame.normal, b.frame.normal, "normal+iterations", 64, 4);
+  expect_same(a.frame.more, b.frame.more, "intervals", 64, 8);
+}
+
 }  // namespace
 }  // namespace tpps
