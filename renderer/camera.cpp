@@ -57,9 +57,7 @@ ResolvedCamera resolve_camera(const Scene& scene) {
   double far_needed = 0.0;
   double radius_needed = 0.0;
   for (const Solid& s : scene.solids) {
-    Bounds b = sampled_bounds(s);
-    for (int i = 0; i < 8; ++i) {
-      glm::dvec3 corner(i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z);
+    for (const glm::dvec3& corner : sampled_bounds(s).corners()) {
       far_needed = std::max(far_needed, glm::length(corner - cam.eye));
       radius_needed = std::max(radius_needed, glm::length(corner - cam.target));
     }

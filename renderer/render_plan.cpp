@@ -56,7 +56,6 @@ void append(std::vector<float>& out, const glm::dvec3& v) {
 struct Program {
   ShaderFeatures features;
   glm::dvec3 origin{0.0};
-  std::vector<Bounds> bounds;  // per solid, world coordinates
   /// Per solid, the corners of a convex set holding all it can hit (screen footprint).
   std::vector<std::vector<glm::dvec3>> hit_shapes;
   std::vector<UniformValue> uniforms;
@@ -72,7 +71,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   // Bounding boxes skip the solver for rays that miss them; the planes clip needs no such
   // test (a ray that misses the polytope leaves the plane loop early anyway).
   f.bounds = !fd && method != Method::Planes;
-  std::vector<Bounds>& bounds = prog.bounds;
+  std::vector<Bounds> bounds;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const Solid& s : solids) {
     bounds.push_back(sampled_bounds(s));
@@ -115,15 +114,9 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
     }
     prog.uniforms.push_back(ints("u_plane_face", 1, std::move(plane_faces)));
   }
-  for (std::size_t i = 0; i < solids.size() && (f.bounds || f.planes); ++i) {
-    if (method == Method::Planes) {
-      prog.hit_shapes.push_back(polytope_corners(faces[i].planes, bounds[i]));
-      continue;
-    }
-    const Bounds& b = bounds[i];
-    std::vector<glm::dvec3>& box = prog.hit_shapes.emplace_back();
-    for (int c = 0; c < 8; ++c) box.emplace_back(c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z);
-  }
+  if (f.bounds || f.planes)  // what each solid's program can hit: its polytope, or its box
+    for (std::size_t i = 0; i < solids.size(); ++i)
+      prog.hit_shapes.push_back(f.planes ? polytope_corners(faces[i].planes, bounds[i]) : bounds[i].corners());
   std::vector<float> points, colors, blo, bhi;
   for (std::size_t i = 0; i < solids.size(); ++i) {
     for (const glm::dvec3& p : solids[i].points) append(points, p - prog.origin);

@@ -1,6 +1,7 @@
 #pragma once
 // Geometric sanity checks of a parsed solid, and its sampled bounds.
 #include <string>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -18,6 +19,12 @@ void check_points_span_3d(const Solid& solid, const std::string& path);
 /// Axis-aligned box of M(u,v,w) sampled on a grid, grown by a small margin.
 struct Bounds {
   glm::dvec3 lo{0.0}, hi{0.0};
+  /// The eight corners (bit 0 picks x, bit 1 y, bit 2 z from hi, else from lo).
+  std::vector<glm::dvec3> corners() const {
+    std::vector<glm::dvec3> c;
+    for (int i = 0; i < 8; ++i) c.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+    return c;
+  }
 };
 Bounds sampled_bounds(const Solid& solid);
 

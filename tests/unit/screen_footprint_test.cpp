@@ -10,6 +10,7 @@
 
 #include "renderer/camera.h"
 #include "renderer/face_planes.h"
+#include "renderer/solid_checks.h"
 #include "renderer/scene_json.h"
 #include "renderer/screen_footprint.h"
 
@@ -49,11 +50,7 @@ double perimeter(const std::vector<glm::dvec2>& poly) {
   return sum;
 }
 
-std::vector<glm::dvec3> box_corners(const glm::dvec3& lo, const glm::dvec3& hi) {
-  std::vector<glm::dvec3> c;
-  for (int i = 0; i < 8; ++i) c.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
-  return c;
-}
+std::vector<glm::dvec3> box_corners(const glm::dvec3& lo, const glm::dvec3& hi) { return Bounds{lo, hi}.corners(); }
 
 ResolvedCamera random_camera(std::mt19937& rng, bool orthographic) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
