@@ -34,7 +34,8 @@ bless: build
 clean:
 	rm -rf $(BUILD) out
 
-# libFuzzer (clang) on the scene JSON and the expression parsers, FUZZ_SECONDS each, in
+# libFuzzer (clang) on the scene JSON, the expression parsers and raw HTTP connections
+# (the whole server under ASan + UBSan), FUZZ_SECONDS each, in
 # build-fuzz/ (fuzz/run.sh; seed corpus fuzz/corpus/, findings in fuzz/RESULTS.md).
 FUZZ_SECONDS ?= 60
 .PHONY: fuzz

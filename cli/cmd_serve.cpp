@@ -88,12 +88,28 @@ static void register_serve(CLI::App& app, int& exit_code) {
       ->default_val(o.deadline_ms)->check(CLI::Range(1, 3600000));
   cmd->add_option("--max-deadline-ms", o.max_deadline_ms, "the most a request may ask for with X-Deadline-Ms")
       ->default_val(o.max_deadline_ms)->check(CLI::Range(1, 3600000));
-  cmd->add_option("--max-body", o.max_body, "largest request body in bytes; beyond it 413")
+  cmd->add_option("--max-body", o.max_body, "largest request body in bytes once decoded (gzip, chunks); beyond it 413")
       ->default_val(o.max_body)->check(CLI::Range(std::size_t{64}, std::size_t{1} << 30));
   cmd->add_option("--max-pixels", o.max_pixels, "largest width*height (and intersect segment count); beyond it 422")
       ->default_val(o.max_pixels)->check(CLI::Range(1LL, 1LL << 24));
-  cmd->add_option("--threads", o.threads, "HTTP worker threads (connections served at once)")
-      ->default_val(o.threads)->check(CLI::Range(2, 1024));
+  cmd->add_option("--threads", o.threads,
+                  "connections served at once, a thread each, started on demand (more wait for one)")
+      ->default_val(o.threads)->check(CLI::Range(2, 4096));
+  cmd->add_option("--max-client-connections", o.connections_per_client,
+                  "connections one client address may keep waiting for a request; past it its oldest is closed")
+      ->default_val(o.connections_per_client)->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+  auto add_ms = [cmd](const char* flag, std::chrono::milliseconds& value, const char* what) {
+    auto ms = std::make_shared<long long>(value.count());
+    cmd->add_option_function<long long>(flag, [&value](long long v) { value = std::chrono::milliseconds(v); }, what)
+        ->default_val(*ms)->check(CLI::Range(1LL, 3600000LL));
+  };
+  add_ms("--idle-timeout-ms", o.limits.idle_timeout, "a connection's wait for the next request; then it is closed");
+  add_ms("--header-timeout-ms", o.limits.header_timeout, "first byte to end of headers; past it 408 and close");
+  add_ms("--body-timeout-ms", o.limits.body_timeout, "end of headers to end of body; past it 408 and close");
+  cmd->add_option("--max-header-bytes", o.limits.max_header_bytes, "request line + headers; beyond it 431 and close")
+      ->default_val(o.limits.max_header_bytes)->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 24));
+  cmd->add_option("--max-headers", o.limits.max_header_lines, "header lines per request; beyond it 431 and close")
+      ->default_val(o.limits.max_header_lines)->check(CLI::Range(std::size_t{8}, std::size_t{100000}));
   add_backend_option(*cmd, args->backend);
   cmd->callback([args, &exit_code] { exit_code = guarded("serve", [&] { return run_serve(*args); }); });
 }

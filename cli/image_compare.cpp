@@ -8,6 +8,7 @@
 #include <OpenImageIO/imagebuf.h>
 
 #include "renderer/error.h"
+#include "renderer/scene_json.h"
 
 namespace tpps::cli {
 
@@ -203,17 +204,11 @@ Thresholds golden_default_thresholds() {
 Thresholds take_golden_thresholds(nlohmann::json& scene) {
   Thresholds t = golden_default_thresholds();
   if (!scene.is_object() || !scene.contains("golden")) return t;
-  const nlohmann::json g = scene["golden"];
+  const GoldenThresholds g = parse_golden_thresholds(scene["golden"], "golden");
   scene.erase("golden");
-  if (!g.is_object()) throw UserError("golden", "expected an object {\"fail\", \"failpercent\", \"hardfail\"}");
-  for (const auto& [key, value] : g.items()) {
-    double* field = key == "fail" ? &t.fail : key == "failpercent" ? &t.failpercent : key == "hardfail" ? &t.hardfail : nullptr;
-    if (!field) throw UserError("golden." + key, "unknown field (known: fail, failpercent, hardfail)");
-    if (!value.is_number() || value.get<double>() < 0 || !std::isfinite(value.get<double>()))
-      throw UserError("golden." + key, "expected a finite number >= 0");
-    *field = value.get<double>();
-  }
-  if (t.failpercent > 100) throw UserError("golden.failpercent", "expected a percentage in [0, 100]");
+  t.fail = g.fail.value_or(t.fail);
+  t.failpercent = g.failpercent.value_or(t.failpercent);
+  t.hardfail = g.hardfail.value_or(t.hardfail);
   return t;
 }
 

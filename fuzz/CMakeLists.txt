@@ -25,6 +25,7 @@ set(SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-p
 file(GLOB TPPS_EXPR_SOURCES CONFIGURE_DEPENDS ${TPPS_ROOT}/renderer/expr/*.cpp)
 add_library(tpps_parse_core STATIC
   ${TPPS_ROOT}/renderer/scene_json.cpp
+  ${TPPS_ROOT}/renderer/json_text.cpp
   ${TPPS_ROOT}/renderer/json_fields.cpp
   ${TPPS_ROOT}/renderer/presets.cpp
   ${TPPS_ROOT}/renderer/solid_checks.cpp

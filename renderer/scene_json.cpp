@@ -15,17 +15,6 @@ using namespace json_fields;
 
 std::string to_string(ImageFormat format) { return format == ImageFormat::Png ? "png" : "exr"; }
 
-json parse_json_text(std::string_view text) {
-  try {
-    return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw UserError("", std::string("invalid JSON at byte ") + std::to_string(e.byte) + ": " +
-                            e.what(), "invalid_json");
-  } catch (const json::exception& e) {  // e.g. out_of_range for 1e400
-    throw UserError("", std::string("invalid JSON: ") + e.what(), "invalid_json");
-  }
-}
-
 Method parse_method(const json& value, const std::string& path) {
   std::string name = string(value, path);
   for (const MethodInfo& m : methods()) {
@@ -265,9 +254,19 @@ ImageOptions parse_image(const json& value, const std::string& path) {
 
 }  // namespace
 
+GoldenThresholds parse_golden_thresholds(const json& value, const std::string& path) {
+  require_object(value, path, {"fail", "failpercent", "hardfail"});
+  GoldenThresholds t;
+  if (value.contains("fail")) t.fail = number(value["fail"], join(path, "fail"), 0.0, 1e300);
+  if (value.contains("failpercent")) t.failpercent = number(value["failpercent"], join(path, "failpercent"), 0.0, 100.0);
+  if (value.contains("hardfail")) t.hardfail = number(value["hardfail"], join(path, "hardfail"), 0.0, 1e300);
+  return t;
+}
+
 Scene parse_scene(const json& request) {
   // "golden" holds `tpps golden` thresholds; renders ignore it (so golden scenes render as is).
   require_object(request, "", {"solids", "camera", "image", "method", "method_options", "light", "golden"});
+  if (request.contains("golden")) parse_golden_thresholds(request["golden"], "golden");
   Scene scene;
   if (!request.contains("solids")) throw UserError("solids", "required field is missing");
   const json& solids = request["solids"];

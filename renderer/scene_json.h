@@ -1,10 +1,13 @@
 #pragma once
 // The request schema (api.md): JSON -> validated Scene / IntersectRequest.
 // Every rejection is a tpps::UserError naming the JSON path.
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "renderer/json_text.h"
 #include "renderer/scene.h"
 
 namespace tpps {
@@ -22,8 +25,14 @@ inline constexpr std::size_t kMaxSegments = 1u << 20;
 /// checks and the GLSL compile, which grow with the expressions, before any work.
 inline constexpr std::size_t kMaxExpressionBytesPerRequest = 16384;
 
-/// Parses JSON text (syntax errors name the byte offset) into a value.
-nlohmann::json parse_json_text(std::string_view text);
+/// The optional "golden" member of a scene: `tpps golden` thresholds over its defaults.
+/// Validated wherever a scene is (a render ignores the values), so no unchecked subtree
+/// rides along into hashing or logging.
+struct GoldenThresholds {
+  std::optional<double> fail, failpercent, hardfail;
+};
+/// {"fail", "failpercent", "hardfail"}: finite numbers >= 0, failpercent at most 100.
+GoldenThresholds parse_golden_thresholds(const nlohmann::json& value, const std::string& path);
 
 /// A render request.
 Scene parse_scene(const nlohmann::json& request);

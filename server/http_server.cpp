@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "renderer/error.h"
+#include "server/elastic_pool.h"
 #include "server/routes.h"
 
 namespace tpps::server {
@@ -40,16 +42,93 @@ HttpError library_error(const ServerOptions& o, int status) {
 }
 }  // namespace
 
-HttpServer::HttpServer(ServerOptions options) : service_(std::make_unique<Service>(std::move(options))) {
+namespace {
+ConnectionLimits limits_for(const ServerOptions& o) {
+  ConnectionLimits l = o.limits;
+  l.max_wire_body = 2 * o.max_body + 64 * 1024;  // chunk framing may double a body, not more
+  return l;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trimmed(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+// RFC 9112 message framing, checked before any body byte is read: one Content-Length of
+// digits, or Transfer-Encoding: chunked alone, never both (a proxy in front may frame the
+// request differently: request smuggling); a POST says how long its body is.
+std::optional<HttpError> framing_error(const httplib::Request& req, const ServerOptions& o) {
+  const std::size_t lengths = req.get_header_value_count("Content-Length");
+  const std::size_t codings = req.get_header_value_count("Transfer-Encoding");
+  if (lengths > 1) return HttpError{400, "bad_framing", "more than one Content-Length header", "Content-Length"};
+  if (codings > 1) return HttpError{400, "bad_framing", "more than one Transfer-Encoding header", "Transfer-Encoding"};
+  if (lengths && codings)
+    return HttpError{400, "bad_framing", "both Content-Length and Transfer-Encoding (RFC 9112, section 6.1)", "Transfer-Encoding"};
+  if (codings) {
+    const std::string coding = trimmed(req.get_header_value("Transfer-Encoding"));
+    if (lower(coding) != "chunked")
+      return HttpError{501, "unsupported_transfer_encoding",
+                       "Transfer-Encoding '" + coding + "' is not supported (only 'chunked'; compress with Content-Encoding)",
+                       "Transfer-Encoding"};
+    if (req.version == "HTTP/1.0") return HttpError{400, "bad_framing", "HTTP/1.0 has no chunked transfer coding", "Transfer-Encoding"};
+  }
+  if (lengths) {
+    const std::string length = trimmed(req.get_header_value("Content-Length"));
+    if (length.empty() || length.find_first_not_of("0123456789") != std::string::npos)
+      return HttpError{400, "bad_framing", "Content-Length must be a decimal number of bytes, got '" + length + "'",
+                       "Content-Length"};
+    if (length.size() > 19 || std::stoull(length) > o.max_body) return library_error(o, 413);
+  }
+  if (req.method == "POST" && !lengths && !codings)
+    return HttpError{411, "length_required", "a POST needs Content-Length or Transfer-Encoding: chunked", "Content-Length"};
+  return std::nullopt;
+}
+
+// A body on a request whose route reads none is never read: close after the answer so
+// its bytes are not parsed as the next request.
+bool unread_body(const httplib::Request& req) {
+  if (req.method == "POST") return false;
+  if (req.has_header("Transfer-Encoding")) return true;
+  const std::string length = trimmed(req.get_header_value("Content-Length"));
+  return !length.empty() && length.find_first_not_of('0') != std::string::npos;
+}
+
+// Reads the body through httplib's content reader (after Content-Encoding is undone and
+// chunks are joined), stopping at --max-body of decoded bytes: a small gzip body can
+// inflate to gigabytes, a chunked one announces no length.
+std::optional<HttpError> read_body(const httplib::ContentReader& reader, httplib::Response& res,
+                                   const ServerOptions& o, std::string& body) {
+  bool too_large = false;
+  const bool ok = reader([&](const char* data, std::size_t n) {
+    if (body.size() + n > o.max_body) return !(too_large = true);
+    body.append(data, n);
+    return true;
+  });
+  if (too_large)
+    return HttpError{413, "payload_too_large",
+                     "request body exceeds " + std::to_string(o.max_body) + " bytes once decoded (--max-body)", ""};
+  if (ok) return std::nullopt;
+  if (res.status == 415)
+    return HttpError{415, "unsupported_media_type", "unsupported Content-Encoding (gzip and deflate are)", "Content-Encoding"};
+  return HttpError{400, "bad_request", "the request body could not be read (truncated, or its Content-Encoding does not decode)", ""};
+}
+}  // namespace
+
+HttpServer::HttpServer(ServerOptions options)
+    : service_(std::make_unique<Service>(std::move(options))),
+      http_(limits_for(service_->options), service_->options.connections_per_client) {
   const ServerOptions& o = service_->options;
   const std::size_t threads = static_cast<std::size_t>(std::max(2, o.threads));
-  http_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  http_.new_task_queue = [threads] { return new ElasticPool(threads); };
   http_.set_payload_max_length(o.max_body);
   http_.set_keep_alive_max_count(1000);
-  http_.set_keep_alive_timeout(2);
-  http_.set_read_timeout(10, 0);
-  http_.set_write_timeout(10, 0);
   http_.set_tcp_nodelay(true);
+  http_.on_violation = [this](const Violation& v, const std::string& remote) { log_violation(v, remote); };
   install_routes();
 }
 
@@ -57,33 +136,41 @@ HttpServer::~HttpServer() { stop(); }
 
 void HttpServer::install_routes() {
   Service* s = service_.get();
+  const ServerOptions* o = &s->options;
   for (const Route& route : routes()) {
-    auto handler = [s, &route](const httplib::Request& req, httplib::Response& res) { run_route(route, *s, req, res); };
     if (std::string(route.method) == "POST") {
-      http_.Post(route.path, handler);
+      http_.Post(route.path, [s, o, &route](const httplib::Request& req, httplib::Response& res,
+                                            const httplib::ContentReader& reader) {
+        httplib::Request whole = req;
+        if (auto error = read_body(reader, res, *o, whole.body)) {
+          res.set_header("Connection", "close");  // the rest of the body is never read
+          send_error(res, *error);
+          return;
+        }
+        run_route(route, *s, whole, res);
+      });
       // A GET on a POST endpoint: say which method it takes instead of 404.
       http_.Get(route.path, [](const httplib::Request&, httplib::Response& res) {
         res.set_header("Allow", "POST");
         send_error(res, {405, "method_not_allowed", "this endpoint takes POST with a JSON body", ""});
       });
     } else {
-      http_.Get(route.path, handler);
+      http_.Get(route.path, [s, &route](const httplib::Request& req, httplib::Response& res) { run_route(route, *s, req, res); });
     }
   }
-  const ServerOptions* o = &service_->options;
   http_.set_pre_routing_handler([o](const httplib::Request& req, httplib::Response& res) {
     t_request_start = Clock::now();
     last_error_code().clear();
-    // An announced body over --max-body gets its 413 now: httplib would first read and
-    // discard all of it (until the read timeout for a client that never sends it). The
-    // connection closes after the answer, so the unread body is not taken for a request.
-    const std::string length = req.get_header_value("Content-Length");
-    if (!length.empty() && length.size() <= 19 && length.find_first_not_of("0123456789") == std::string::npos &&
-        std::stoull(length) > o->max_body) {
+    // Framing is checked now, before httplib reads a body (an announced body over
+    // --max-body would be read and discarded first, until the read timeout for a client
+    // that never sends it). The connection closes after the answer, so an unread body is
+    // never taken for the next request.
+    if (auto error = framing_error(req, *o)) {
       res.set_header("Connection", "close");
-      send_error(res, library_error(*o, 413));
+      send_error(res, *error);
       return httplib::Server::HandlerResponse::Handled;
     }
+    if (unread_body(req)) res.set_header("Connection", "close");
     return httplib::Server::HandlerResponse::Unhandled;
   });
   http_.set_error_handler(httplib::Server::HandlerWithResponse(
@@ -104,8 +191,24 @@ void HttpServer::install_routes() {
   });
   // Counted and logged just before the response is written (post-routing runs for every
   // response, httplib's own errors included), so a client that reads /metrics right after
-  // an answer sees that answer counted.
-  http_.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) { log_request(req, res); });
+  // an answer sees that answer counted. An answer to a broken connection limit is the
+  // guard's (log_violation), not httplib's.
+  http_.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    GuardedStream* stream = GuardedServer::current();
+    if (stream && stream->violation()) return;
+    if (stream && res.get_header_value("Connection") == "close") stream->close_after_response();
+    log_request(req, res);
+  });
+}
+
+void HttpServer::log_violation(const Violation& v, const std::string& remote) {
+  service_->metrics.count_request("other", v.status, 0.0);
+  service_->metrics.count_rejected(v.code);
+  if (!service_->options.log) return;
+  nlohmann::json line = {{"ts", utc_now()}, {"route", "other"}, {"status", v.status},
+                         {"error", v.code},  {"message", v.message}, {"remote", remote}};
+  std::lock_guard lock(log_mutex);
+  *service_->options.log << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
 }
 
 void HttpServer::log_request(const httplib::Request& req, const httplib::Response& res) {
@@ -125,7 +228,7 @@ void HttpServer::log_request(const httplib::Request& req, const httplib::Respons
   if (!last_error_code().empty()) line["error"] = last_error_code();
   last_error_code().clear();
   std::lock_guard lock(log_mutex);
-  *service_->options.log << line.dump() << "\n" << std::flush;
+  *service_->options.log << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
 }
 
 int HttpServer::bind() {

@@ -1,6 +1,6 @@
 #pragma once
-// HttpServer: `tpps serve` as an object — binds, serves the route table on cpp-httplib's
-// thread pool, starts the GL context in the background, and stops gracefully (stop
+// HttpServer: `tpps serve` as an object — binds, serves the route table on cpp-httplib
+// (through GuardedServer's connection limits, one thread per connection), starts the GL context in the background, and stops gracefully (stop
 // accepting, finish in-flight and queued jobs, then release the context). The CLI and the
 // in-process tests both use it.
 #include <chrono>
@@ -9,6 +9,7 @@
 
 #include <httplib.h>
 
+#include "server/guarded_server.h"
 #include "server/service.h"
 
 namespace tpps::server {
@@ -33,13 +34,16 @@ class HttpServer {
 
   int port() const { return port_; }
   Service& service() { return *service_; }
+  /// The connection layer (the HTTP fuzz target and raw-protocol tests feed it bytes).
+  GuardedServer& connections() { return http_; }
 
  private:
   void install_routes();
   void log_request(const httplib::Request& req, const httplib::Response& res);
+  void log_violation(const Violation& v, const std::string& remote);
 
   std::unique_ptr<Service> service_;
-  httplib::Server http_;
+  GuardedServer http_;
   int port_ = -1;
   std::thread listener_, device_starter_;
   std::mutex stop_mutex_;

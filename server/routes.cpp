@@ -47,7 +47,9 @@ void send_error(httplib::Response& res, const HttpError& e) {
   res.status = e.status;
   if (e.retry_after_s > 0) res.set_header("Retry-After", std::to_string(e.retry_after_s));
   json body = {{"error", {{"code", e.code}, {"message", e.message}, {"path", e.path}}}};
-  res.set_content(body.dump(), "application/json");
+  // Messages may quote client bytes (a header value): never let invalid UTF-8 turn an
+  // error answer into an exception.
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
   last_error_code() = e.code;
 }
 

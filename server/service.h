@@ -10,6 +10,7 @@
 
 #include "renderer/gl/platform.h"
 #include "renderer/render_device.h"
+#include "server/guarded_stream.h"
 #include "server/metrics.h"
 #include "server/render_queue.h"
 
@@ -24,7 +25,9 @@ struct ServerOptions {
   int max_deadline_ms = 60000;       // the most a request may ask for
   std::size_t max_body = 1u << 20;   // bytes; larger bodies get 413
   long long max_pixels = 1LL << 22;  // width*height; larger images get 422
-  int threads = 32;                  // HTTP worker threads (connections served at once)
+  int threads = 512;                 // connections served at once (a thread each, started on demand)
+  std::size_t connections_per_client = 64;  // waiting connections one address may hold
+  ConnectionLimits limits;           // deadlines and header caps; the wire body cap follows max_body
   gl::PlatformOptions platform;
   std::ostream* log = nullptr;       // one JSON line per request; nullptr: no log
 };

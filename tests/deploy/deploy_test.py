@@ -155,6 +155,10 @@ def compose_checks(root, docs):
         conf = (root / "docker/nginx.conf").read_text()
         check(re.search(rf"server\s+tpps:{port}\b", conf),
               f"nginx.conf: the upstream should point at tpps:{port}")
+        # Slow-client and header limits at the edge too (tpps serve has its own: api.md).
+        for directive in ["client_header_timeout", "client_body_timeout", "large_client_header_buffers",
+                          "limit_conn_zone", "limit_conn "]:
+            check(directive in conf, f"nginx.conf: {directive.strip()} should bound slow or hostile clients")
     return invocations
 
 

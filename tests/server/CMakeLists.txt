@@ -3,7 +3,8 @@
 include(GoogleTest)
 file(GLOB TPPS_SERVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(tpps_server_tests ${TPPS_SERVER_TEST_SOURCES})
-target_link_libraries(tpps_server_tests PRIVATE tpps_server GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO)
+find_package(ZLIB REQUIRED)  # the raw-protocol test gzips bodies
+target_link_libraries(tpps_server_tests PRIVATE tpps_server GTest::gtest GTest::gtest_main OpenImageIO::OpenImageIO ZLIB::ZLIB)
 target_compile_definitions(tpps_server_tests PRIVATE TPPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tpps_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -26,6 +27,10 @@ if(TPPS_PYTHON3)
   add_test(NAME server.fault_inject
            COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/fault_inject_test.py $<TARGET_FILE:tpps>)
   set_tests_properties(server.fault_inject PROPERTIES TIMEOUT 120)
+  # Issue 17's hostile requests (nesting, bombs, floods, framing, slow clients): 4xx, alive.
+  add_test(NAME server.hostile_input
+           COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input_test.py $<TARGET_FILE:tpps>)
+  set_tests_properties(server.hostile_input PROPERTIES TIMEOUT 300)
   if(TPPS_CHROMIUM)
     add_test(NAME server.viewer_page
              COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.py $<TARGET_FILE:tpps> ${TPPS_CHROMIUM})

@@ -51,6 +51,7 @@ std::string unavailable_method() {
 }  // namespace
 
 TEST_F(ServerTest, BadInputMatrix) {
+  static const std::string deep_path = "solids" + repeat("[0]", 255);  // where depth 257 starts
   std::vector<BadInput> cases = {
       {"malformed JSON", R"({"solids": [)", 400, "invalid_json", ""},
       {"not an object", "[1, 2]", 400, "invalid_scene", ""},
@@ -95,7 +96,7 @@ TEST_F(ServerTest, BadInputMatrix) {
       {"too many points", R"({"solids":[{"points":{)" + many_points(33) + R"(},"weights":{"P1":"u","P2":"v","P3":"w"}}]})", 400, "invalid_scene",
        "solids[0].points"},
       {"deeply nested JSON", R"({"solids":[)" + std::string(20000, '[') + std::string(20000, ']') + "]}", 400,
-       "invalid_scene", "solids[0]"},
+       "invalid_json", deep_path.c_str()},
       {"a path for a preset", R"({"solids":[{"preset":"../../../etc/passwd",)" + kUnit + "}]}", 400, "invalid_scene",
        "solids[0].preset"},
   };
