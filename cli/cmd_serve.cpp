@@ -110,6 +110,9 @@ static void register_serve(CLI::App& app, int& exit_code) {
       ->default_val(o.limits.max_header_bytes)->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 24));
   cmd->add_option("--max-headers", o.limits.max_header_lines, "header lines per request; beyond it 431 and close")
       ->default_val(o.limits.max_header_lines)->check(CLI::Range(std::size_t{8}, std::size_t{100000}));
+  cmd->add_option("--cors-origin", o.cors_origins,
+                  "an origin whose pages may call the API (e.g. http://localhost:3000; '*' for any); repeatable; default: none")
+      ->take_all();
   add_backend_option(*cmd, args->backend);
   cmd->callback([args, &exit_code] { exit_code = guarded("serve", [&] { return run_serve(*args); }); });
 }

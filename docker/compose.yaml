@@ -29,9 +29,9 @@ services:
         condition: on-failure
     stop_grace_period: 70s        # > --max-deadline-ms: SIGTERM drains accepted requests
     healthcheck:
-      # No curl in the runtime image: bash's /dev/tcp speaks enough HTTP for /healthz.
+      # No curl in the runtime image: bash's /dev/tcp speaks enough HTTP for /readyz.
       test: ["CMD", "bash", "-c",
-             "exec 3<>/dev/tcp/127.0.0.1/8080 && printf 'GET /healthz HTTP/1.0\\r\\n\\r\\n' >&3 && head -n 1 <&3 | grep -q ' 200 '"]
+             "exec 3<>/dev/tcp/127.0.0.1/8080 && printf 'GET /readyz HTTP/1.0\\r\\n\\r\\n' >&3 && head -n 1 <&3 | grep -q ' 200 '"]
       interval: 10s
       timeout: 5s
       retries: 3

@@ -3,7 +3,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
+#include "server/routes.h"
 
 namespace tpps::server {
 
@@ -15,17 +15,6 @@ struct CurrentStream {
   ~CurrentStream() { t_current = nullptr; }
 };
 
-const char* reason(int status) {
-  switch (status) {
-    case 400: return "Bad Request";
-    case 408: return "Request Timeout";
-    case 411: return "Length Required";
-    case 413: return "Content Too Large";
-    case 431: return "Request Header Fields Too Large";
-    case 501: return "Not Implemented";
-    default: return "Error";
-  }
-}
 }  // namespace
 
 ClientRegistry::Handle ClientRegistry::add(const std::string& ip, int fd) {
@@ -108,12 +97,14 @@ void lingering_close(int fd) {
 }  // namespace
 
 void GuardedServer::answer(GuardedStream& stream, const Violation& v, Transport& transport) {
-  const std::string body =
-      nlohmann::json{{"error", {{"code", v.code}, {"message", v.message}, {"path", ""}}}}.dump();
-  const std::string head = "HTTP/1.1 " + std::to_string(v.status) + " " + reason(v.status) +
-                           "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+  if (current_request_id().empty()) current_request_id() = request_id_for(httplib::Request{});
+  httplib::Response res;
+  send_error(res, {v.status, v.code, v.message, ""});
+  const std::string head = "HTTP/1.1 " + std::to_string(v.status) + " " + status_title(v.status) +
+                           "\r\nContent-Type: application/problem+json\r\nContent-Length: " +
+                           std::to_string(res.body.size()) + "\r\nX-Request-Id: " + current_request_id() +
                            "\r\nConnection: close\r\n\r\n";
-  stream.write_all(head + body);
+  stream.write_all(head + res.body);
   if (on_violation) {
     std::string ip;
     int port = 0;

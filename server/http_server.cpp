@@ -5,6 +5,7 @@
 #include <ctime>
 #include <iostream>
 #include <optional>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -43,6 +44,29 @@ HttpError library_error(const ServerOptions& o, int status) {
 }  // namespace
 
 namespace {
+// The Access-Control-Allow-Origin for this request: its Origin when --cors-origin lists it,
+// "*" when the list holds "*", else "" (no CORS headers: the browser refuses the answer).
+std::string cors_origin_for(const httplib::Request& req, const ServerOptions& o) {
+  if (o.cors_origins.empty() || !req.has_header("Origin")) return "";
+  const std::string origin = req.get_header_value("Origin");
+  for (const std::string& allowed : o.cors_origins) {
+    if (allowed == "*") return "*";
+    if (allowed == origin) return origin;
+  }
+  return "";
+}
+
+void add_cors_headers(const httplib::Request& req, httplib::Response& res, const ServerOptions& o) {
+  if (o.cors_origins.empty()) return;
+  res.set_header("Vary", res.has_header("Vary") ? res.get_header_value("Vary") + ", Origin" : "Origin");
+  const std::string allow = cors_origin_for(req, o);
+  if (allow.empty()) return;
+  res.set_header("Access-Control-Allow-Origin", allow);
+  res.set_header("Access-Control-Expose-Headers",
+                 "ETag, Retry-After, X-Request-Id, X-Queue-Ms, X-Compile-Ms, X-Render-Ms, X-Readback-Ms, X-Encode-Ms, "
+                 "X-Method, X-Program-Cache, X-Renderer, X-Backend");
+}
+
 ConnectionLimits limits_for(const ServerOptions& o) {
   ConnectionLimits l = o.limits;
   l.max_wire_body = 2 * o.max_body + 64 * 1024;  // chunk framing may double a body, not more
@@ -161,6 +185,7 @@ void HttpServer::install_routes() {
   http_.set_pre_routing_handler([o](const httplib::Request& req, httplib::Response& res) {
     t_request_start = Clock::now();
     last_error_code().clear();
+    current_request_id() = request_id_for(req);
     // Framing is checked now, before httplib reads a body (an announced body over
     // --max-body would be read and discarded first, until the read timeout for a client
     // that never sends it). The connection closes after the answer, so an unread body is
@@ -193,20 +218,34 @@ void HttpServer::install_routes() {
   // response, httplib's own errors included), so a client that reads /metrics right after
   // an answer sees that answer counted. An answer to a broken connection limit is the
   // guard's (log_violation), not httplib's.
-  http_.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+  http_.set_post_routing_handler([this, o](const httplib::Request& req, httplib::Response& res) {
     GuardedStream* stream = GuardedServer::current();
     if (stream && stream->violation()) return;
     if (stream && res.get_header_value("Connection") == "close") stream->close_after_response();
+    if (current_request_id().empty()) current_request_id() = request_id_for(req);  // httplib's own answers
+    res.set_header("X-Request-Id", current_request_id());
+    add_cors_headers(req, res, *o);
     log_request(req, res);
+  });
+  // Preflight (and plain OPTIONS): what may be sent from where.
+  http_.Options(".*", [o](const httplib::Request& req, httplib::Response& res) {
+    res.status = 204;
+    res.set_header("Allow", "GET, POST, OPTIONS");
+    if (cors_origin_for(req, *o).empty()) return;
+    res.set_header("Access-Control-Allow-Methods", "GET, POST, OPTIONS");
+    res.set_header("Access-Control-Allow-Headers",
+                   "Content-Type, Content-Encoding, Accept, If-None-Match, X-Deadline-Ms, X-Request-Id");
+    res.set_header("Access-Control-Max-Age", "600");
   });
 }
 
 void HttpServer::log_violation(const Violation& v, const std::string& remote) {
   service_->metrics.count_request("other", v.status, 0.0);
   service_->metrics.count_rejected(v.code);
+  const std::string id = std::exchange(current_request_id(), {});
   if (!service_->options.log) return;
-  nlohmann::json line = {{"ts", utc_now()}, {"route", "other"}, {"status", v.status},
-                         {"error", v.code},  {"message", v.message}, {"remote", remote}};
+  nlohmann::json line = {{"ts", utc_now()}, {"route", "other"}, {"status", v.status}, {"error", v.code},
+                         {"message", v.message}, {"remote", remote}, {"request_id", id}};
   std::lock_guard lock(log_mutex);
   *service_->options.log << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
 }
@@ -221,7 +260,11 @@ void HttpServer::log_request(const httplib::Request& req, const httplib::Respons
   if (!service_->options.log) return;
   nlohmann::json line = {{"ts", utc_now()},     {"method", req.method},       {"path", req.path},
                          {"route", route},      {"status", res.status},       {"ms", std::round(seconds * 1e6) / 1e3},
-                         {"bytes", res.body.size()}, {"remote", req.remote_addr}};
+                         {"bytes", res.body.size()}, {"remote", req.remote_addr},
+                         {"request_id", std::exchange(current_request_id(), {})}};
+  // Behind the shipped nginx every remote is nginx: keep who it forwarded for (as sent, cut
+  // at 256 bytes; it is the client's claim, not a verified address).
+  if (req.has_header("X-Forwarded-For")) line["forwarded_for"] = req.get_header_value("X-Forwarded-For").substr(0, 256);
   if (res.has_header("X-Program-Cache")) line["cache_hit"] = res.get_header_value("X-Program-Cache") == "hit";
   if (res.has_header("X-Queue-Ms")) line["queue_ms"] = std::stod(res.get_header_value("X-Queue-Ms"));
   if (res.has_header("X-Render-Ms")) line["render_ms"] = std::stod(res.get_header_value("X-Render-Ms"));

@@ -1,5 +1,7 @@
 #include "server/routes.h"
 
+#include <cstdio>
+#include <random>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -7,6 +9,7 @@
 #include "renderer/error.h"
 #include "renderer/methods.h"
 #include "renderer/presets.h"
+#include "server/process_metrics.h"
 #include "server/viewer_assets.h"
 
 namespace tpps::server {
@@ -19,6 +22,8 @@ const std::vector<Route>& routes() {
       {"POST", "/v1/intersect", "intersect", handlers::intersect},
       {"GET", "/v1/presets", "presets", handlers::presets},
       {"GET", "/healthz", "healthz", handlers::healthz},
+      {"GET", "/livez", "livez", handlers::livez},
+      {"GET", "/readyz", "readyz", handlers::readyz},
       {"GET", "/metrics", "metrics", handlers::metrics},
       {"GET", "/", "viewer", handlers::viewer_index},
       {"GET", R"(/viewer/([A-Za-z0-9_.-]+))", "viewer", handlers::viewer_asset},
@@ -43,13 +48,88 @@ std::string& last_error_code() {
   return code;
 }
 
+const char* status_title(int status) {
+  switch (status) {
+    case 400: return "Bad Request";
+    case 404: return "Not Found";
+    case 405: return "Method Not Allowed";
+    case 406: return "Not Acceptable";
+    case 408: return "Request Timeout";
+    case 411: return "Length Required";
+    case 413: return "Content Too Large";
+    case 414: return "URI Too Long";
+    case 415: return "Unsupported Media Type";
+    case 422: return "Unprocessable Content";
+    case 431: return "Request Header Fields Too Large";
+    case 499: return "Client Closed Request";
+    case 500: return "Internal Server Error";
+    case 501: return "Not Implemented";
+    case 503: return "Service Unavailable";
+    case 504: return "Gateway Timeout";
+    default: return status >= 500 ? "Server Error" : "Client Error";
+  }
+}
+
+std::string json_pointer(const std::string& path) {
+  std::string out;
+  std::string token;
+  auto flush = [&] {
+    out += '/';
+    for (char c : token) out += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+    token.clear();
+  };
+  bool pending = false;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const char c = path[i];
+    if (c == '.' || c == '[') {
+      if (pending) flush();
+      pending = c == '.';
+      if (c == '[') {
+        const std::size_t close = path.find(']', i);
+        token = path.substr(i + 1, close - i - 1);
+        flush();
+        i = close == std::string::npos ? path.size() : close;
+      }
+      continue;
+    }
+    token += c;
+    pending = true;
+  }
+  if (pending) flush();
+  return out;
+}
+
+std::string& current_request_id() {
+  thread_local std::string id;
+  return id;
+}
+
+std::string request_id_for(const httplib::Request& req) {
+  const std::string given = req.get_header_value("X-Request-Id");
+  if (!given.empty() && given.size() <= 128 &&
+      given.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._:-") == std::string::npos)
+    return given;
+  thread_local std::mt19937_64 random{std::random_device{}()};
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(random()));
+  return buf;
+}
+
 void send_error(httplib::Response& res, const HttpError& e) {
   res.status = e.status;
   if (e.retry_after_s > 0) res.set_header("Retry-After", std::to_string(e.retry_after_s));
-  json body = {{"error", {{"code", e.code}, {"message", e.message}, {"path", e.path}}}};
+  json body = {{"type", "urn:tpps:error:" + e.code},
+               {"title", status_title(e.status)},
+               {"status", e.status},
+               {"detail", e.message},
+               {"code", e.code},
+               {"path", e.path},
+               {"error", {{"code", e.code}, {"message", e.message}, {"path", e.path}}}};
+  if (!e.pointer.empty()) body["pointer"] = e.pointer;
+  if (!current_request_id().empty()) body["request_id"] = current_request_id();
   // Messages may quote client bytes (a header value): never let invalid UTF-8 turn an
   // error answer into an exception.
-  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/problem+json");
   last_error_code() = e.code;
 }
 
@@ -61,7 +141,8 @@ void run_route(const Route& route, Service& service, const httplib::Request& req
   } catch (const UserError& e) {
     // Schema, JSON and expression errors are the client's (400); a valid request this
     // service cannot render (method not applicable / not built) is 422.
-    send_error(res, {e.kind() == "not_renderable" ? 422 : 400, e.kind(), e.message(), e.path()});
+    send_error(res, {e.kind() == "not_renderable" ? 422 : 400, e.kind(), e.message(), e.path(), 0,
+                     e.path().empty() ? "" : json_pointer(e.path())});
   } catch (const std::exception& e) {
     send_error(res, {500, "internal_error", e.what(), ""});
   } catch (...) {
@@ -113,13 +194,24 @@ void healthz(Service& s, const httplib::Request&, httplib::Response& res) {
   last_error_code() = code;
 }
 
+void livez(Service&, const httplib::Request&, httplib::Response& res) {
+  // The process answers: nothing else is checked (a GL context being rebuilt is /readyz's).
+  res.set_content(json{{"status", "alive"}, {"version", TPPS_VERSION}}.dump(), "application/json");
+}
+
+void readyz(Service& s, const httplib::Request& req, httplib::Response& res) { healthz(s, req, res); }
+
 void metrics(Service& s, const httplib::Request&, httplib::Response& res) {
   if (RenderDevice* device = s.device()) {
     s.metrics.ready = device->healthy() ? 1 : 0;
     s.metrics.context_rebuilds = device->rebuilds();
     s.metrics.context_renewals = device->renewals();
   }
-  res.set_content(s.metrics.text(), "text/plain; version=0.0.4; charset=utf-8");
+  std::string text = s.metrics.text();
+  text += "# HELP tpps_queue_capacity Jobs that may wait for the render thread (--queue).\n"
+          "# TYPE tpps_queue_capacity gauge\ntpps_queue_capacity " + std::to_string(s.queue.capacity()) + "\n";
+  text += build_info_metric(s.device() ? s.device()->renderer() : "") + process_metrics();
+  res.set_content(text, "text/plain; version=0.0.4; charset=utf-8");
 }
 
 namespace {

@@ -27,8 +27,22 @@ const std::vector<Route>& routes();
 /// The route label for a request path ("other" when none matches).
 std::string route_name(const std::string& method, const std::string& path);
 
-/// Writes {"error": {"code", "message", "path"}} with `status`.
+/// Writes an RFC 9457 problem (application/problem+json): type, title, status, detail,
+/// code, path, pointer (for body fields), request_id, and the same facts as the original
+/// {"error": {"code", "message", "path"}} member, which clients of the first API read.
 void send_error(httplib::Response& res, const HttpError& error);
+
+/// The reason phrase of a status ("Content Too Large"), the problem's title.
+const char* status_title(int status);
+
+/// "solids[0].points.D" -> "/solids/0/points/D" (RFC 6901).
+std::string json_pointer(const std::string& path);
+
+/// The X-Request-Id of the request this thread answers: the client's when it is 1-128
+/// characters of [A-Za-z0-9._:-], else a new random one. Set before routing.
+std::string& current_request_id();
+/// A request id for `req` (its X-Request-Id if acceptable, else 16 random hex digits).
+std::string request_id_for(const httplib::Request& req);
 
 /// Runs `route.handler`, mapping HttpError, UserError (400, or 422 for kind
 /// "not_renderable") and anything else (500) to the error JSON.
@@ -46,6 +60,8 @@ void intersect(Service& service, const httplib::Request& req, httplib::Response&
 // routes.cpp
 void presets(Service& service, const httplib::Request& req, httplib::Response& res);
 void healthz(Service& service, const httplib::Request& req, httplib::Response& res);
+void livez(Service& service, const httplib::Request& req, httplib::Response& res);
+void readyz(Service& service, const httplib::Request& req, httplib::Response& res);
 void metrics(Service& service, const httplib::Request& req, httplib::Response& res);
 void viewer_index(Service& service, const httplib::Request& req, httplib::Response& res);
 void viewer_asset(Service& service, const httplib::Request& req, httplib::Response& res);

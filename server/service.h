@@ -7,6 +7,7 @@
 #include <mutex>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "renderer/gl/platform.h"
 #include "renderer/render_device.h"
@@ -28,6 +29,7 @@ struct ServerOptions {
   int threads = 512;                 // connections served at once (a thread each, started on demand)
   std::size_t connections_per_client = 64;  // waiting connections one address may hold
   ConnectionLimits limits;           // deadlines and header caps; the wire body cap follows max_body
+  std::vector<std::string> cors_origins;  // origins allowed to call from a browser ("*": any); empty: CORS off
   gl::PlatformOptions platform;
   std::ostream* log = nullptr;       // one JSON line per request; nullptr: no log
 };
@@ -37,6 +39,7 @@ struct HttpError {
   int status;
   std::string code, message, path;
   int retry_after_s = 0;  // > 0: a Retry-After header
+  std::string pointer = {};  // RFC 6901 JSON Pointer when `path` names a body field
 };
 
 /// Where the GL context stands. Recovering: a draw failed in the GL layer and the render

@@ -40,22 +40,22 @@ spec:
             limits: {cpu: "2", memory: 2Gi}
             # On GPU nodes (NVIDIA device plugin) add: limits: {nvidia.com/gpu: 1} and
             # env NVIDIA_DRIVER_CAPABILITIES=graphics,compute,utility (set in the image).
-          # /healthz: 200 once the GL context is up, 503 while starting or rebuilding it.
+          # /readyz: 200 once the GL context is up, 503 while starting or rebuilding it.
+          # /livez: 200 while the process answers (a context rebuild is not a reason to restart).
           startupProbe:
-            httpGet: {path: /healthz, port: http}
+            httpGet: {path: /readyz, port: http}
             periodSeconds: 2
             failureThreshold: 30
           readinessProbe:
-            httpGet: {path: /healthz, port: http}
+            httpGet: {path: /readyz, port: http}
             periodSeconds: 5
             timeoutSeconds: 2
             failureThreshold: 1
           livenessProbe:
-            httpGet: {path: /healthz, port: http}
+            httpGet: {path: /livez, port: http}
             periodSeconds: 10
             timeoutSeconds: 5
-            # A context rebuild answers 503 for a moment: only restart after a minute of it.
-            failureThreshold: 6
+            failureThreshold: 3
           lifecycle:
             # Let the Service drop this pod from its endpoints before SIGTERM arrives.
             preStop:

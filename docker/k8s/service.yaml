@@ -1,5 +1,5 @@
 # ClusterIP Service in front of the tpps pods (put an Ingress or LoadBalancer in front of it
-# for outside traffic). Only ready pods (readinessProbe on /healthz) receive requests.
+# for outside traffic). Only ready pods (readinessProbe on /readyz) receive requests.
 apiVersion: v1
 kind: Service
 metadata:

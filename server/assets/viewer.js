@@ -25,7 +25,7 @@
       solids: [{ preset: name, points: PAPER_POINTS, color: [0.9, 0.55, 0.25] }],
       camera: { orbit: { ...state.view } },
       image: { width: 640, height: 480, format: "png", background: [0.08, 0.09, 0.11, 1] },
-      method: el.method.value || "newton-fd",
+      method: el.method.value || "auto",
     };
   }
 
@@ -110,7 +110,7 @@
     const { body, w, h } = requestBody(lowRes);
     const started = performance.now();
     try {
-      const res = await fetch("/v1/render", { method: "POST", headers: { "Content-Type": "application/json" }, body });
+      const res = await fetch("v1/render", { method: "POST", headers: { "Content-Type": "application/json" }, body });
       state.lastStatus = res.status;
       if (!res.ok) {
         let err = { code: "http_" + res.status, message: res.statusText, path: "" };
@@ -206,7 +206,7 @@
 
   async function init() {
     try {
-      const info = await (await fetch("/v1/presets")).json();
+      const info = await (await fetch("v1/presets")).json();
       for (const p of info.presets) el.preset.add(new Option(`${p.name}  (${Object.values(p.weights).join(", ")})`, p.name));
       for (const m of info.methods) {
         const o = new Option(m.name + (m.available ? "" : " (not built)"), m.name);
@@ -214,12 +214,12 @@
         o.title = m.summary;
         el.method.add(o);
       }
-      el.method.value = "newton-fd";
+      el.method.value = "auto";
     } catch (e) {
       showError({ code: "network_error", message: "cannot load /v1/presets: " + e, path: "" });
     }
     try {
-      const res = await fetch("/healthz");
+      const res = await fetch("healthz");
       const h = await res.json();
       el.health.textContent = res.ok ? `${h.backend} · ${h.renderer} · tpps ${h.version}` : `not ready: ${h.error.message}`;
       el.health.classList.toggle("bad", !res.ok);

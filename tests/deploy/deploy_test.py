@@ -6,7 +6,7 @@ usage: deploy_test.py TPPS_BINARY SOURCE_DIR
 - docker/Dockerfile is multi-stage on debian:bookworm and installs build packages only through
   scripts/install-deps.sh + scripts/packages.txt (the single package list);
 - every YAML file under docker/ parses, and holds what README.md ("Running at scale") promises (replicas behind
-  nginx; Deployment probes on /healthz, Service, HPA, Indexed Job with --shard I/N, N = completions);
+  nginx; Deployment probes on /readyz and /livez, Service, HPA, Indexed Job with --shard I/N, N = completions);
 - every flag a tpps command line in the Dockerfile or the YAML passes exists in
   `tpps serve --help` / `tpps batch --help` of the built binary;
 - docker/runtime-packages.sh derives a runtime package list from the binary that includes Mesa's
@@ -159,6 +159,8 @@ def compose_checks(root, docs):
         for directive in ["client_header_timeout", "client_body_timeout", "large_client_header_buffers",
                           "limit_conn_zone", "limit_conn "]:
             check(directive in conf, f"nginx.conf: {directive.strip()} should bound slow or hostile clients")
+        check(re.search(r"location\s*=\s*/metrics\s*\{[^}]*(deny all|return 404)", conf),
+              "nginx.conf: /metrics must not be reachable from outside (scrape the replicas directly)")
     return invocations
 
 
@@ -177,9 +179,9 @@ def k8s_checks(docs):
         check(kind in by_kind, f"docker/k8s: no {kind}")
     for name, d in by_kind.get("Deployment", []):
         for c in d["spec"]["template"]["spec"]["containers"]:
-            for probe in ("readinessProbe", "livenessProbe"):
+            for probe, want in (("readinessProbe", "/readyz"), ("livenessProbe", "/livez"), ("startupProbe", "/readyz")):
                 path = c.get(probe, {}).get("httpGet", {}).get("path")
-                check(path == "/healthz", f"{name}: {probe} should GET /healthz, got {path}")
+                check(path == want, f"{name}: {probe} should GET {want}, got {path}")
             invocations += tpps_invocations(c.get("command", ["tpps"]) + c.get("args", []),
                                             f"{name} container {c['name']}")
     for name, d in by_kind.get("HorizontalPodAutoscaler", []):

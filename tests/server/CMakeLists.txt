@@ -31,6 +31,15 @@ if(TPPS_PYTHON3)
   add_test(NAME server.hostile_input
            COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input_test.py $<TARGET_FILE:tpps>)
   set_tests_properties(server.hostile_input PROPERTIES TIMEOUT 300)
+  # /metrics passes Prometheus' own format check (Debian prometheus: promtool).
+  find_program(TPPS_PROMTOOL promtool)
+  if(TPPS_PROMTOOL)
+    add_test(NAME server.metrics_promtool
+             COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/metrics_promtool_test.py $<TARGET_FILE:tpps> ${TPPS_PROMTOOL})
+    set_tests_properties(server.metrics_promtool PROPERTIES TIMEOUT 120)
+  else()
+    message(STATUS "promtool not found: the metrics format test is not registered (scripts/install-deps.sh installs it)")
+  endif()
   if(TPPS_CHROMIUM)
     add_test(NAME server.viewer_page
              COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.py $<TARGET_FILE:tpps> ${TPPS_CHROMIUM})

@@ -108,7 +108,7 @@ TEST_F(ServerTest, BadInputMatrix) {
     auto r = post("/v1/render", c.body, {}, c.content_type);
     ASSERT_TRUE(r) << httplib::to_string(r.error());
     EXPECT_EQ(r->status, c.status) << r->body;
-    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
     json e = error_of(r);
     ASSERT_TRUE(e.is_object()) << r->body;
     EXPECT_EQ(e["code"], c.code) << r->body;

@@ -36,7 +36,7 @@ TEST_F(FaultTest, FailedDrawGives503ThenTheContextIsRebuilt) {
   auto failed = post("/v1/render", body);
   ASSERT_TRUE(failed);
   EXPECT_EQ(failed->status, 503);
-  EXPECT_EQ(failed->get_header_value("Content-Type"), "application/json");
+  EXPECT_EQ(failed->get_header_value("Content-Type"), "application/problem+json");
   EXPECT_EQ(failed->get_header_value("Retry-After"), "1");
   EXPECT_EQ(error_of(failed)["code"], "gpu_context_lost") << failed->body;
 

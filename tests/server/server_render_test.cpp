@@ -140,10 +140,13 @@ TEST_F(ServerTest, ViewerPageAndAssetsAreServed) {
   auto page = get("/");
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);
-  EXPECT_NE(page->body.find("/viewer/viewer.js"), std::string::npos);
+  // Relative URLs only: the page works behind a proxy that serves it under a sub-path.
+  EXPECT_NE(page->body.find("src=\"viewer/viewer.js\""), std::string::npos);
+  EXPECT_EQ(page->body.find("=\"/"), std::string::npos);
   auto js = get("/viewer/viewer.js");
   ASSERT_TRUE(js);
   EXPECT_EQ(js->status, 200);
+  EXPECT_EQ(js->body.find("fetch(\"/"), std::string::npos);
   EXPECT_EQ(js->get_header_value("Content-Type").rfind("text/javascript", 0), 0u);
   EXPECT_EQ(get("/viewer/nope.js")->status, 404);
 }
