@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 
@@ -16,21 +15,35 @@ namespace tpps::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-JobError error_of(const UserError& e) { return {e.path(), e.message(), e.kind()}; }
+JobError current_job_error() {
+  try {
+    throw;
+  } catch (const UserError& e) {
+    return {e.path(), e.message(), e.kind()};
+  } catch (const IoError& e) {
+    return {"", e.what(), IoError::kind()};
+  } catch (const std::exception& e) {
+    return {"", e.what(), "internal"};
+  } catch (...) {
+    return {"", "unknown exception", "internal"};
+  }
+}
 
+namespace {
 std::string lower_extension(const std::string& name) {
   std::string ext = fs::path(name).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
-// Reads and parses one scene file into `job` (or records why not).
+// Reads and parses one scene file into `job` (or records why not: nothing a file holds
+// may stop the batch).
 void load_scene_file(Job& job, const std::string& path, const std::string& field) {
   try {
     job.request = parse_json_text(read_input(path));
-  } catch (const UserError& e) {
-    job.error = JobError{field.empty() ? e.path() : field, e.message(), e.kind()};
+  } catch (...) {
+    job.error = current_job_error();
+    if (!field.empty()) job.error->path = field;
   }
 }
 }  // namespace
@@ -40,13 +53,14 @@ std::vector<Job> jobs_from_directory(const std::string& dir) {
   fs::directory_iterator it(dir, ec);
   if (ec) throw UserError("", "cannot list '" + dir + "': " + ec.message(), "bad_input");
   std::vector<fs::path> files;
-  for (const auto& entry : it)
-  {
-    const std::string file = entry.path().filename().string();
+  for (; !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string file = it->path().filename().string();
     // Hidden files (the batch manifest) and batch reports are never scenes.
     if (file.empty() || file[0] == '.' || file.rfind("batch-report", 0) == 0) continue;
-    if (entry.is_regular_file() && lower_extension(file) == ".json") files.push_back(entry.path());
+    // One that is not a regular file (a directory, a device) is read and refused as a failed job.
+    if (lower_extension(file) == ".json") files.push_back(it->path());
   }
+  if (ec) throw UserError("", "cannot list '" + dir + "': " + ec.message(), "bad_input");
   std::sort(files.begin(), files.end());
   std::vector<Job> jobs;
   for (const fs::path& f : files) {
@@ -61,18 +75,18 @@ std::vector<Job> jobs_from_directory(const std::string& dir) {
 }
 
 std::vector<Job> jobs_from_jsonl(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw UserError("", "cannot read '" + path + "': " + std::strerror(errno), "bad_input");
   const fs::path base = fs::path(path).parent_path();
   std::vector<Job> jobs;
-  std::string line;
-  for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+  for_each_line(path, kMaxInputBytes, [&](std::size_t line_no, const std::string* line) {
+    if (line && line->find_first_not_of(" \t\r") == std::string::npos) return;
     Job job;
     job.index = jobs.size();
     job.source = path + ":" + std::to_string(line_no);
     try {
-      nlohmann::json j = parse_json_text(line);
+      if (!line)
+        throw UserError("", "line longer than the limit of " + std::to_string(kMaxInputBytes >> 20) + " MiB",
+                        "bad_input");
+      nlohmann::json j = parse_json_text(*line);
       if (!j.is_object()) throw UserError("", "expected an object {\"scene\": ..., \"output\": \"name\"}");
       for (const auto& [key, value] : j.items())
         if (key != "scene" && key != "output")
@@ -96,11 +110,11 @@ std::vector<Job> jobs_from_jsonl(const std::string& path) {
       } else {
         job.name = sanitize_output_name(default_name);
       }
-    } catch (const UserError& e) {
-      job.error = error_of(e);
+    } catch (...) {
+      job.error = current_job_error();
     }
     jobs.push_back(std::move(job));
-  }
+  });
   return jobs;
 }
 

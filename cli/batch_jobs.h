@@ -15,6 +15,10 @@ struct JobError {
   std::string path, message, kind;
 };
 
+/// The JobError for the exception being handled (call it inside a catch block): a UserError
+/// keeps its path and kind, an IoError is "io_error", anything else "internal".
+JobError current_job_error();
+
 /// One output to render.
 struct Job {
   std::size_t index = 0;       // position in the full list (shards select by it)
@@ -25,14 +29,16 @@ struct Job {
   std::optional<JobError> error;
 };
 
-/// Every `*.json` file directly in `dir` (not hidden ones, not batch-report*.json), sorted
-/// by name; output stem = file stem.
+/// Every `*.json` entry directly in `dir` (not hidden ones, not batch-report*.json), sorted
+/// by name; output stem = file stem. One that is not a regular file (a directory, a device,
+/// a FIFO) becomes a failed job.
 /// Throws UserError("", ...) when `dir` cannot be listed.
 std::vector<Job> jobs_from_directory(const std::string& dir);
 
 /// One job per non-blank line: {"scene": SCENE-or-"path.json", "output": "name"}; a scene
 /// path is relative to the JSONL file; "output" defaults to the scene file's stem or
-/// "job-<index>". Throws UserError("", ...) when the file cannot be read.
+/// "job-<index>"; a line (or scene file) over kMaxInputBytes is a failed job. Throws
+/// UserError("", ...) when the file cannot be read or is not a regular file.
 std::vector<Job> jobs_from_jsonl(const std::string& path);
 
 /// `frames` frames of `scene` with the orbit camera's θ = θ₀ + 2π·k/frames (θ₀: the scene's

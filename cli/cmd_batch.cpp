@@ -9,6 +9,9 @@
 #include <optional>
 #include <set>
 
+#include <cerrno>
+#include <cstring>
+
 #include <unistd.h>
 
 #include "cli/batch_jobs.h"
@@ -64,6 +67,7 @@ class BatchRun {
   explicit BatchRun(const BatchArgs& a) : args_(a), shard_(parse_shard(a.shard)) {}
 
   int run() {
+    prepare_output_dir();
     collect();
     Progress::Mode mode = args_.quiet                ? Progress::Mode::Quiet
                           : ::isatty(STDOUT_FILENO) ? Progress::Mode::Bar
@@ -79,15 +83,29 @@ class BatchRun {
   }
 
  private:
+  // Creates the output directory and removes this shard's report of an earlier run, so a
+  // stale report never outlives a run that fails, whatever the reason.
+  void prepare_output_dir() {
+    std::error_code ec;
+    fs::create_directories(args_.output_dir, ec);
+    std::error_code type_ec;
+    if (!fs::is_directory(args_.output_dir, type_ec)) {
+      const std::string message = "cannot create output directory '" + args_.output_dir + "'" +
+                                  (ec ? ": " + ec.message() : std::string());
+      if (!ec || ec.value() == ENOTDIR || ec.value() == EEXIST || ec.value() == ENOENT)
+        throw UserError("-o", message, "bad_output");
+      throw IoError(message);
+    }
+    if (::unlink(report_path().c_str()) != 0 && errno != ENOENT)
+      throw IoError("cannot remove the previous report '" + report_path() + "': " + std::strerror(errno));
+  }
+
   // Builds the job list, selects this shard's jobs and marks the complete ones skipped.
   void collect() {
     std::error_code ec;
-    fs::create_directories(args_.output_dir, ec);
-    if (!fs::is_directory(args_.output_dir))
-      throw UserError("-o", "cannot create output directory '" + args_.output_dir + "'", "bad_output");
     std::vector<Job> all;
     if (args_.turntable) all = jobs_from_turntable(args_.input, args_.turntable);
-    else if (fs::is_directory(args_.input)) all = jobs_from_directory(args_.input);
+    else if (fs::is_directory(args_.input, ec)) all = jobs_from_directory(args_.input);
     else all = jobs_from_jsonl(args_.input);
     if (all.empty()) throw UserError("", "no jobs in '" + args_.input + "'", "bad_input");
     assign_unique_names(all);
@@ -98,17 +116,24 @@ class BatchRun {
     state_.total = jobs_.size();
     load_manifests();
     manifest_path_ = (fs::path(args_.output_dir) / (std::string(kManifestPrefix) + shard_.suffix() + ".json")).string();
-    for (std::size_t i = 0; i < jobs_.size(); ++i) prepare(i);
+    for (std::size_t i = 0; i < jobs_.size(); ++i) {
+      try {
+        prepare(i);
+      } catch (...) {
+        if (!jobs_[i].error) jobs_[i].error = current_job_error();
+      }
+    }
     remove_stale_temporaries();
   }
 
   void load_manifests() {
-    for (const auto& entry : fs::directory_iterator(args_.output_dir)) {
-      const std::string file = entry.path().filename().string();
-      if (file.rfind(kManifestPrefix, 0) != 0 || entry.path().extension() != ".json") continue;
+    std::error_code ec;
+    for (fs::directory_iterator it(args_.output_dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string file = it->path().filename().string();
+      if (file.rfind(kManifestPrefix, 0) != 0 || it->path().extension() != ".json") continue;
       try {
-        manifest_.merge_json(parse_json_text(read_input(entry.path().string())));
-      } catch (const UserError&) {
+        manifest_.merge_json(parse_json_text(read_input(it->path().string())));
+      } catch (...) {
         // An unreadable manifest only costs re-renders.
       }
     }
@@ -137,9 +162,11 @@ class BatchRun {
     o.request_hash = request_hash(request, format);
     if (args_.force) return;
     const fs::path path = fs::path(args_.output_dir) / o.output;
-    if (!fs::is_regular_file(path)) return;
+    const ManifestEntry* entry = manifest_.find(o.output);
+    std::error_code ec;
+    if (!entry || !fs::is_regular_file(path, ec) || fs::file_size(path, ec) != entry->bytes) return;
     try {
-      if (manifest_.complete(o.output, o.request_hash, read_input(path.string()))) o.status = "skipped";
+      if (manifest_.complete(o.output, o.request_hash, read_input(path.string(), entry->bytes))) o.status = "skipped";
     } catch (const UserError&) {
       // unreadable: render it again
     }
@@ -150,12 +177,13 @@ class BatchRun {
     std::set<std::string> ours = {fs::path(manifest_path_).filename().string()};
     for (const Outcome& o : outcomes_)
       if (o.status == "pending" && !o.output.empty()) ours.insert(o.output);
-    for (const auto& entry : fs::directory_iterator(args_.output_dir)) {
-      const std::string file = entry.path().filename().string();
+    std::error_code ec;
+    for (fs::directory_iterator it(args_.output_dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string file = it->path().filename().string();
       const auto pos = file.rfind(".tmp.");
       if (pos == std::string::npos || !ours.count(file.substr(0, pos))) continue;
-      std::error_code ec;
-      fs::remove(entry.path(), ec);
+      std::error_code remove_ec;
+      fs::remove(it->path(), remove_ec);
     }
   }
 
@@ -211,10 +239,8 @@ class BatchRun {
         f.draw = device().submit(std::move(plan));
       }
       return f;
-    } catch (const UserError& e) {
-      fail(i, {e.path(), e.message(), e.kind()});
-    } catch (const std::exception& e) {
-      fail(i, {"", e.what(), "internal"});
+    } catch (...) {
+      fail(i, current_job_error());
     }
     return std::nullopt;
   }
@@ -259,10 +285,8 @@ class BatchRun {
       ++state_.rendered;
       state_.elapsed_s = std::chrono::duration<double>(Clock::now() - first_start()).count();
       progress_->update(state_);
-    } catch (const UserError& e) {
-      fail(f.slot, {e.path(), e.message(), e.kind()});
-    } catch (const std::exception& e) {
-      fail(f.slot, {"", e.what(), "internal"});
+    } catch (...) {
+      fail(f.slot, current_job_error());
     }
   }
 
@@ -319,7 +343,8 @@ class BatchRun {
           {"wall_s", state_.elapsed_s},
           {"frames_per_s", frames_per_second(state_)}}},
         {"jobs", std::move(jobs)}};
-    const std::string text = report.dump(2) + "\n";
+    // Replace, not throw on, invalid UTF-8 (a file name, an error quoting a file).
+    const std::string text = report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     write_file_atomic(report_path(), std::vector<unsigned char>(text.begin(), text.end()));
   }
 

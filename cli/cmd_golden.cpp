@@ -35,10 +35,13 @@ class GoldenRun {
     std::error_code ec;
     if (!fs::is_directory(args_.dir, ec)) throw UserError("", "'" + args_.dir + "' is not a directory", "bad_input");
     std::vector<fs::path> scenes;
-    for (const auto& entry : fs::directory_iterator(args_.dir)) {
-      const std::string file = entry.path().filename().string();
-      if (entry.is_regular_file() && entry.path().extension() == ".json" && file[0] != '.') scenes.push_back(entry.path());
+    for (fs::directory_iterator it(args_.dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string file = it->path().filename().string();
+      std::error_code type_ec;
+      if (it->is_regular_file(type_ec) && it->path().extension() == ".json" && file[0] != '.')
+        scenes.push_back(it->path());
     }
+    if (ec) throw UserError("", "cannot list '" + args_.dir + "': " + ec.message(), "bad_input");
     std::sort(scenes.begin(), scenes.end());
     if (scenes.empty()) throw UserError("", "no NAME.json scenes in '" + args_.dir + "'", "bad_input");
     out_dir_ = args_.output_dir.empty() ? fs::path(args_.dir) : fs::path(args_.output_dir);

@@ -2,27 +2,50 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
 #include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 
+#include "cli/file_io.h"
 #include "renderer/error.h"
 
 namespace tpps::cli {
 
 namespace {
-Image from_buffer(OIIO::ImageBuf& buf, const std::string& what) {
-  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-    throw UserError("", "cannot read image '" + what + "': " + buf.geterror(), "bad_input");
-  const OIIO::ImageSpec& spec = buf.spec();
+std::string size_claim(const OIIO::ImageSpec& spec) {
+  return std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+         (spec.depth > 1 ? "x" + std::to_string(spec.depth) : std::string()) + " pixels x " +
+         std::to_string(spec.nchannels) + " channels";
+}
+
+// Reads the first subimage of an opened image as float, after checking what its header
+// claims against kMaxImageValues (a hostile header must not decide the allocation).
+Image read_opened(std::unique_ptr<OIIO::ImageInput> in, const std::string& what) {
+  if (!in) throw UserError("", "cannot read image '" + what + "': " + OIIO::geterror(), "bad_input");
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.deep) throw UserError("", "cannot read image '" + what + "': deep images are not supported", "bad_input");
+  if (spec.width <= 0 || spec.height <= 0 || spec.depth <= 0 || spec.nchannels <= 0)
+    throw UserError("", "cannot read image '" + what + "': its header claims " + size_claim(spec), "bad_input");
+  const std::uint64_t values = std::uint64_t(spec.width) * std::uint64_t(spec.height) * std::uint64_t(spec.depth) *
+                               std::uint64_t(spec.nchannels);
+  if (values > kMaxImageValues)
+    throw UserError("", "cannot read image '" + what + "': its header claims " + size_claim(spec) + " (" +
+                            std::to_string(values) + " values), more than the limit of " +
+                            std::to_string(kMaxImageValues) + " values",
+                    "bad_input");
+  if (spec.depth != 1)
+    throw UserError("", "cannot read image '" + what + "': volume images are not supported", "bad_input");
   Image img;
   img.width = spec.width;
   img.height = spec.height;
   img.channels.assign(spec.channelnames.begin(), spec.channelnames.end());
-  img.pixels.resize(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-  if (!buf.get_pixels(buf.roi(), OIIO::TypeDesc::FLOAT, img.pixels.data()))
-    throw UserError("", "cannot decode image '" + what + "': " + buf.geterror(), "bad_input");
+  img.pixels.resize(static_cast<std::size_t>(values));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+    throw UserError("", "cannot decode image '" + what + "': " + in->geterror(), "bad_input");
   return img;
 }
 
@@ -54,17 +77,20 @@ nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 }  // namespace
 
 Image read_image(const std::string& path) {
-  if (!OIIO::Filesystem::is_regular(path)) throw UserError("", "cannot read image '" + path + "': no such file", "bad_input");
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status))
+    throw UserError("", "cannot read image '" + path + "': no such file", "bad_input");
+  if (!std::filesystem::is_regular_file(status))  // a FIFO or /dev/zero would never end
+    throw UserError("", "cannot read image '" + path + "': not a regular file", "bad_input");
   const OIIO::ImageSpec config = read_config();
-  OIIO::ImageBuf buf(path, 0, 0, nullptr, &config);
-  return from_buffer(buf, path);
+  return read_opened(OIIO::ImageInput::open(path, &config), path);
 }
 
 Image decode_image(const std::vector<unsigned char>& bytes, const std::string& name) {
   OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
   const OIIO::ImageSpec config = read_config();
-  OIIO::ImageBuf buf(name, 0, 0, nullptr, &config, &reader);
-  return from_buffer(buf, name);
+  return read_opened(OIIO::ImageInput::create(name, /*do_open=*/true, &config, &reader), name);
 }
 
 CompareResult compare_images(const Image& a, const Image& b, const Thresholds& t) {
@@ -128,7 +154,10 @@ CompareResult compare_images(const Image& a, const Image& b, const Thresholds& t
 }
 
 void write_diff_image(const CompareResult& r, const Thresholds& t, const std::string& path) {
-  OIIO::ImageSpec spec(r.width, r.height, 4, OIIO::TypeDesc::FLOAT);
+  // EXR keeps the float errors; any other format gets 8 bits.
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  OIIO::ImageSpec spec(r.width, r.height, 4, ext == ".exr" ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
   spec.alpha_channel = 3;
   std::vector<float> px(static_cast<std::size_t>(r.width) * r.height * 4);
   for (std::size_t p = 0; p < r.pixel_error.size(); ++p) {
@@ -142,8 +171,15 @@ void write_diff_image(const CompareResult& r, const Thresholds& t, const std::st
     }
     o[3] = 1.0f;
   }
-  OIIO::ImageBuf buf(spec, px.data());
-  if (!buf.write(path)) throw UserError("", "cannot write diff image '" + path + "': " + buf.geterror(), "bad_output");
+  // Encoded in memory, then written like every other output (atomically, no symlink followed).
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  const std::string fake_name = "diff" + ext;
+  auto out = OIIO::ImageOutput::create(fake_name, &proxy);
+  if (!out) throw UserError("", "cannot write diff image '" + path + "': unknown image format", "bad_output");
+  if (!out->open(fake_name, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, px.data()) || !out->close())
+    throw UserError("", "cannot write diff image '" + path + "': " + out->geterror(), "bad_output");
+  write_file_atomic(path, bytes);
 }
 
 nlohmann::json compare_json(const CompareResult& r, const Thresholds& t) {

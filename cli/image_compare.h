@@ -2,6 +2,7 @@
 // Image comparison for `tpps compare` and `tpps golden`: read PNG/EXR with OpenImageIO,
 // compare channel by channel with idiff-style thresholds, write a diff image.
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -17,8 +18,13 @@ struct Image {
   std::vector<float> pixels;
 };
 
-/// Reads a file (any format OpenImageIO knows; PNG alpha kept unassociated).
-/// Throws UserError("", ..., "bad_input") when it cannot.
+/// The most values (width x height x channels) an image may claim before it is read: the
+/// largest tpps output (8192 x 8192, 12 EXR channels) fits; a hostile header does not.
+inline constexpr std::uint64_t kMaxImageValues = std::uint64_t{1} << 30;
+
+/// Reads a regular file (any format OpenImageIO knows; PNG alpha kept unassociated).
+/// Throws UserError("", ..., "bad_input") when it cannot, or when its header claims more
+/// than kMaxImageValues (checked before anything is allocated).
 Image read_image(const std::string& path);
 /// Decodes encoded bytes; `name` only picks the format by its extension (".png", ".exr").
 Image decode_image(const std::vector<unsigned char>& bytes, const std::string& name);
@@ -60,7 +66,8 @@ struct CompareResult {
 CompareResult compare_images(const Image& a, const Image& b, const Thresholds& t);
 
 /// Writes the diff image: failing pixels red, the others grey = 10 × their largest error.
-/// The format follows the extension. Throws UserError("", ..., "bad_output").
+/// The format follows the extension; the file is written as write_file_atomic does.
+/// Throws UserError("", ..., "bad_output") or IoError.
 void write_diff_image(const CompareResult& r, const Thresholds& t, const std::string& path);
 
 /// The machine-readable report (`--json`); infinite values become null.

@@ -4,6 +4,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_executable(tpps_batch_helpers_test
   batch_helpers_test.cpp
+  file_io_test.cpp
+  ${PROJECT_SOURCE_DIR}/cli/file_io.cpp
   ${PROJECT_SOURCE_DIR}/cli/batch_names.cpp
   ${PROJECT_SOURCE_DIR}/cli/batch_manifest.cpp
   ${PROJECT_SOURCE_DIR}/cli/batch_progress.cpp
