@@ -21,6 +21,15 @@ foreach(test turntable broken_dir jsonl_names_shards kill_resume compare golden)
   set_tests_properties(batch_cli.${test} PROPERTIES TIMEOUT 300 LABELS batch)
 endforeach()
 
+# Hostile input (issue #17): every CLI reproducer as a regression test.
+foreach(test batch_deep_nesting batch_unreadable_scenes batch_invalid_utf8 inputs huge_images output_symlinks
+             io_errors)
+  add_test(NAME batch_cli_hostile.${test}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_hostile_test.py
+                   $<TARGET_FILE:tpps> ${PROJECT_SOURCE_DIR} ${TPPS_BATCH_WORK} ${test})
+  set_tests_properties(batch_cli_hostile.${test} PROPERTIES TIMEOUT 300 LABELS batch)
+endforeach()
+
 # The project's golden images (tests/golden, documented thresholds in each scene or the
 # defaults of `tpps golden`) through every backend; actual/diff images land in the build tree.
 # A backend this machine cannot create is skipped, not failed.
