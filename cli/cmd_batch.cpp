@@ -18,6 +18,7 @@
 #include "cli/batch_manifest.h"
 #include "cli/batch_names.h"
 #include "cli/batch_progress.h"
+#include "cli/batch_report.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "renderer/error.h"
@@ -41,15 +42,6 @@ struct BatchArgs {
   std::size_t turntable = 0;
   int width = 0, height = 0;
   bool force = false, quiet = false;
-};
-
-/// What happened to one job (one entry of batch-report.json).
-struct Outcome {
-  std::string status = "pending";  // ok | skipped | failed
-  std::string output, format, request_hash;
-  bool has_stats = false, cache_hit = false;
-  double compile_ms = 0, render_ms = 0, readback_ms = 0, encode_ms = 0, write_ms = 0, total_ms = 0;
-  std::optional<JobError> error;
 };
 
 /// A job whose draw is queued on the device (or, for CPU methods, already done).
@@ -312,39 +304,15 @@ class BatchRun {
   }
 
   void write_report() {
-    nlohmann::json jobs = nlohmann::json::array();
-    for (std::size_t i = 0; i < jobs_.size(); ++i) {
-      const Outcome& o = outcomes_[i];
-      nlohmann::json j = {{"index", jobs_[i].index}, {"source", jobs_[i].source}, {"status", o.status}};
-      if (!o.output.empty()) j["output"] = o.output;
-      if (!o.request_hash.empty()) j["request_hash"] = o.request_hash;
-      if (o.has_stats) {
-        j["timings_ms"] = {{"compile", o.compile_ms}, {"render", o.render_ms}, {"readback", o.readback_ms},
-                           {"encode", o.encode_ms},   {"write", o.write_ms},   {"total", o.total_ms}};
-        j["cache_hit"] = o.cache_hit;
-      }
-      if (o.error) j["error"] = {{"path", o.error->path}, {"message", o.error->message}, {"kind", o.error->kind}};
-      jobs.push_back(std::move(j));
-    }
-    nlohmann::json report = {
-        {"tpps_version", TPPS_VERSION},
-        {"input", args_.input},
-        {"output_dir", args_.output_dir},
-        {"shard", std::to_string(shard_.index) + "/" + std::to_string(shard_.count)},
-        {"backend", backend_},
-        {"renderer", renderer_},
-        {"summary",
-         {{"jobs_total", total_jobs_},
-          {"jobs", jobs_.size()},
-          {"rendered", state_.rendered},
-          {"skipped", state_.skipped},
-          {"failed", state_.failed},
-          {"programs_compiled", programs_compiled_},
-          {"wall_s", state_.elapsed_s},
-          {"frames_per_s", frames_per_second(state_)}}},
-        {"jobs", std::move(jobs)}};
-    // Replace, not throw on, invalid UTF-8 (a file name, an error quoting a file).
-    const std::string text = report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    ReportHeader header;
+    header.input = args_.input;
+    header.output_dir = args_.output_dir;
+    header.shard = std::to_string(shard_.index) + "/" + std::to_string(shard_.count);
+    header.backend = backend_;
+    header.renderer = renderer_;
+    header.jobs_total = total_jobs_;
+    header.programs_compiled = programs_compiled_;
+    const std::string text = report_text(header, jobs_, outcomes_, state_);
     write_file_atomic(report_path(), std::vector<unsigned char>(text.begin(), text.end()));
   }
 
