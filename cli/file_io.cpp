@@ -1,5 +1,6 @@
 #include "cli/file_io.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -94,7 +95,8 @@ std::string read_limited(int fd, const std::string& what, std::size_t max_bytes,
 }
 
 std::string default_candidate(const std::string& base, int attempt) {
-  std::string name = base + ".tmp." + std::to_string(::getpid());
+  // At most 200 bytes of the name, so the suffixes stay within NAME_MAX (255).
+  std::string name = base.substr(0, 200) + ".tmp." + std::to_string(::getpid());
   if (attempt == 0) return name;  // the common case; taken only by a leftover or a plant
   thread_local std::mt19937_64 rng{std::random_device{}()};
   char suffix[24];
