@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/solid_checks.h"
+#include "renderer/solid_memo.h"
 
 namespace tpps {
 
@@ -18,27 +19,30 @@ std::string face_label(int face) {
   return names[face];
 }
 
-std::vector<glm::dvec3> face_samples(const Solid& solid, int face) {
-  std::vector<glm::dvec3> out;
+// The (kGrid+1)^2 parameter points of face `face`, i outermost.
+void append_face_grid(int face, std::vector<glm::dvec3>& out) {
   const double c = face & 1;
   for (int i = 0; i <= kGrid; ++i)
     for (int j = 0; j <= kGrid; ++j) {
       const double x = double(i) / kGrid, y = double(j) / kGrid;
-      glm::dvec3 uvw = face < 2 ? glm::dvec3(c, x, y) : face < 4 ? glm::dvec3(x, c, y) : glm::dvec3(x, y, c);
-      out.push_back(evaluate_point(solid, uvw.x, uvw.y, uvw.z));
+      out.push_back(face < 2 ? glm::dvec3(c, x, y) : face < 4 ? glm::dvec3(x, c, y) : glm::dvec3(x, y, c));
     }
-  return out;
 }
 }  // namespace
 
-FaceAnalysis analyze_faces(const Solid& solid) {
+namespace {
+FaceAnalysis analyze(const Solid& solid, const gl::StopToken& stop) {
   FaceAnalysis a;
+  std::vector<glm::dvec3> uvw;
+  for (int f = 0; f < 6; ++f) append_face_grid(f, uvw);
+  const std::vector<glm::dvec3> m = SolidSampler(solid).points(uvw, stop);
+  const std::size_t per_face = m.size() / 6;
   std::vector<glm::dvec3> samples[6];
   glm::dvec3 centroid(0.0);
   double size = 0.0;
   std::size_t n = 0;
   for (int f = 0; f < 6; ++f) {
-    samples[f] = face_samples(solid, f);
+    samples[f].assign(m.begin() + f * per_face, m.begin() + (f + 1) * per_face);
     for (const glm::dvec3& x : samples[f]) {
       centroid += x;
       ++n;
@@ -46,7 +50,7 @@ FaceAnalysis analyze_faces(const Solid& solid) {
     }
   }
   centroid /= double(n);
-  Bounds b = sampled_bounds(solid);
+  Bounds b = sampled_bounds(solid, stop);
   size = std::max(size, glm::length(b.hi - b.lo));
   const double tol = kTolerance * size;
 
@@ -91,6 +95,16 @@ FaceAnalysis analyze_faces(const Solid& solid) {
   if (a.reason.empty() && a.planes.size() < 4) a.reason = "fewer than 4 planar faces";
   a.convex_faceted = a.reason.empty();
   if (!a.convex_faceted) a.planes.clear();
+  return a;
+}
+}  // namespace
+
+FaceAnalysis analyze_faces(const Solid& solid, const gl::StopToken& stop) {
+  static detail::SolidMemo<FaceAnalysis> memo;
+  std::string key = detail::solid_key(solid);
+  if (std::optional<FaceAnalysis> a = memo.find(key)) return *a;
+  FaceAnalysis a = analyze(solid, stop);
+  memo.put(std::move(key), a);
   return a;
 }
 

@@ -28,8 +28,8 @@ struct FaceAnalysis {
 };
 
 /// Samples each face on a grid; planar within 1e-9 of the solid's size; convex when every
-/// sampled boundary point lies inside every face plane.
-FaceAnalysis analyze_faces(const Solid& solid);
+/// sampled boundary point lies inside every face plane. Polls `stop` (gl::DrawCancelled).
+FaceAnalysis analyze_faces(const Solid& solid, const gl::StopToken& stop = {});
 
 /// Corners of the convex polytope {x : dot(normal, x) <= offset for every plane} ∩ `box`,
 /// from every triple of planes (the box's six sides among them), in double precision: what

@@ -39,10 +39,10 @@ std::string available_method_names() {
   return out;
 }
 
-Method resolve_method(Method requested, const std::vector<Solid>& solids) {
+Method resolve_method(Method requested, const std::vector<Solid>& solids, const gl::StopToken& stop) {
   if (requested != Method::Auto) return requested;
   for (const Solid& s : solids)
-    if (!analyze_faces(s).convex_faceted) return Method::Newton;
+    if (!analyze_faces(s, stop).convex_faceted) return Method::Newton;
   return Method::Planes;
 }
 

@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include "renderer/stop_token.h"
+
 namespace tpps {
 
 enum class Method { Auto, NewtonFd, Newton, Planes, March, Exact, Tessellate };
@@ -28,8 +30,9 @@ const MethodInfo& method_info(Method method);
 std::string to_string(Method method);
 
 /// The method that runs for `requested` on these solids (auto picks; others are themselves).
+/// auto samples the solids' faces and polls `stop` (throws gl::DrawCancelled).
 struct Solid;
-Method resolve_method(Method requested, const std::vector<Solid>& solids);
+Method resolve_method(Method requested, const std::vector<Solid>& solids, const gl::StopToken& stop = {});
 
 /// "newton-fd, exact, ..." — the available names, for messages.
 std::string available_method_names();

@@ -24,7 +24,7 @@ RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::St
   const auto start = Clock::now();
   RenderOutput out;
   const unsigned outputs = scene.image.format == ImageFormat::Png ? unsigned(kOutColor) : unsigned(kOutAll & ~kOutIntervals);
-  const Method method = resolve_method(scene.method, scene.solids);
+  const Method method = resolve_method(scene.method, scene.solids, stop);
   Frame frame;
   if (method_info(method).shader_file.empty()) {  // a CPU method
     const auto cpu_start = Clock::now();
@@ -33,7 +33,7 @@ RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::St
     out.stats.renderer = "cpu";
     out.stats.backend = "cpu";
   } else {
-    RenderPlan plan = plan_render(scene, outputs);
+    RenderPlan plan = plan_render(scene, outputs, stop);
     out.plan_ms = ms_since(start);
     DrawResult drawn = device.draw(std::move(plan), stop);
     out.stats = drawn.stats;
@@ -51,12 +51,12 @@ RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::St
 
 std::vector<SegmentHit> intersect_hits(RenderDevice& device, const IntersectRequest& request,
                                        const gl::StopToken& stop, std::string* renderer) {
-  const Method method = resolve_method(request.method, {request.solid});
+  const Method method = resolve_method(request.method, {request.solid}, stop);
   if (method_info(method).shader_file.empty()) {
     if (renderer) *renderer = "cpu";
     return exact_intersect(request.solid, request.segments);
   }
-  DrawResult drawn = device.draw(plan_intersect(request), stop);
+  DrawResult drawn = device.draw(plan_intersect(request, stop), stop);
   if (renderer) *renderer = drawn.stats.renderer;
   std::vector<SegmentHit> hits;
   hits.reserve(request.segments.size());

@@ -62,7 +62,8 @@ struct Program {
 };
 
 Program build_program(const std::vector<Solid>& solids, Method method, const MethodOptions& options,
-                      const std::string& solids_path, bool single, ShaderFeatures variant) {
+                      const std::string& solids_path, bool single, ShaderFeatures variant,
+                      const gl::StopToken& stop) {
   Program prog;
   prog.features = std::move(variant);
   ShaderFeatures& f = prog.features;
@@ -74,14 +75,14 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   std::vector<Bounds> bounds;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const Solid& s : solids) {
-    bounds.push_back(sampled_bounds(s));
+    bounds.push_back(sampled_bounds(s, stop));
     lo = glm::min(lo, bounds.back().lo);
     hi = glm::max(hi, bounds.back().hi);
   }
   if (!fd) prog.origin = 0.5 * (lo + hi);
   std::vector<FaceAnalysis> faces;
   if (method == Method::Planes || method == Method::Newton || method == Method::March)
-    for (const Solid& s : solids) faces.push_back(analyze_faces(s));
+    for (const Solid& s : solids) faces.push_back(analyze_faces(s, stop));
   if (method == Method::Newton || method == Method::March) {
     f.curved_flags = true;
     f.face_bounds = true;
@@ -133,8 +134,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   if (f.face_bounds) {  // per parameter face, so a face system whose box the ray misses is skipped
     std::vector<float> flo, fhi;
     for (const Solid& s : solids)
-      for (int face = 0; face < 6; ++face) {
-        Bounds b = face_bounds(s, face);
+      for (const Bounds& b : all_face_bounds(s, stop)) {
         append(flo, b.lo - prog.origin);
         append(fhi, b.hi - prog.origin);
       }
@@ -160,15 +160,16 @@ int tile_size_for(Method method) {
   }
 }
 
-void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog) {
+void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog,
+                 const gl::StopToken& stop) {
   plan.method = method;
-  plan.fragment_source = assemble_fragment_program(solids, method, prog.features);
+  plan.fragment_source = assemble_fragment_program(solids, method, prog.features, stop);
   constexpr std::size_t kMaxProgramBytes = 96u << 10;  // compile time grows with it (57 KiB: ~15 s on llvmpipe)
   if (plan.fragment_source.size() > kMaxProgramBytes)
     throw UserError("solids", "the weight expressions generate " + std::to_string(plan.fragment_source.size() >> 10) +
                                   " KiB of GLSL (limit " + std::to_string(kMaxProgramBytes >> 10) +
                                   " KiB); simplify them", "not_renderable");
-  plan.vertex_source = vertex_program(solids, method, prog.features);
+  plan.vertex_source = vertex_program(solids, method, prog.features, stop);
   plan.rasterized = method_info(method).rasterized;
   plan.instances = plan.rasterized ? static_cast<int>(solids.size()) : 1;
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
@@ -177,18 +178,19 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
 
 }  // namespace
 
-RenderPlan plan_render(const Scene& scene, unsigned outputs) {
+RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop) {
   RenderPlan plan;
-  const Method method = resolve_method(scene.method, scene.solids);
+  const Method method = resolve_method(scene.method, scene.solids, stop);
   const ResolvedCamera cam = resolve_camera(scene);
+  gl::throw_if_stopped(stop);
   ShaderFeatures variant;
   variant.orthographic = cam.projection == Projection::Orthographic;
   variant.samples_per_axis = static_cast<int>(std::lround(std::sqrt(double(scene.image.samples))));
   variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
   variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit)) != 0;
   variant.write_intervals = (outputs & kOutIntervals) != 0;
-  Program prog = build_program(scene.solids, method, scene.method_options, "solids", false, variant);
-  set_program(plan, scene.solids, method, prog);
+  Program prog = build_program(scene.solids, method, scene.method_options, "solids", false, variant, stop);
+  set_program(plan, scene.solids, method, prog, stop);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
   plan.tile_size = tile_size_for(method) / variant.samples_per_axis;
@@ -218,18 +220,18 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   return plan;
 }
 
-RenderPlan plan_intersect(const IntersectRequest& request) {
+RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& stop) {
   RenderPlan plan;
   const std::vector<Solid> solids{request.solid};
-  const Method method = resolve_method(request.method, solids);
+  const Method method = resolve_method(request.method, solids, stop);
   if (method_info(method).rasterized)
     throw UserError("method", to_string(method) + " rasterizes camera images and cannot trace given segments",
                     "not_renderable");
   ShaderFeatures variant;
   variant.segment_mode = true;
   variant.want_normal = false;
-  Program prog = build_program(solids, method, request.method_options, "solid", true, variant);
-  set_program(plan, solids, method, prog);
+  Program prog = build_program(solids, method, request.method_options, "solid", true, variant, stop);
+  set_program(plan, solids, method, prog, stop);
   const int n = static_cast<int>(request.segments.size());
   plan.width = std::min(n, 1024);
   plan.height = (n + plan.width - 1) / plan.width;

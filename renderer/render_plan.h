@@ -9,6 +9,7 @@
 #include "renderer/camera.h"
 #include "renderer/scene.h"
 #include "renderer/screen_footprint.h"
+#include "renderer/stop_token.h"
 
 namespace tpps {
 
@@ -60,11 +61,12 @@ struct RenderPlan {
   std::optional<ScreenFootprint> footprint;
 };
 
-/// Plan for an image of `scene`; `outputs` selects the channels to read back.
-RenderPlan plan_render(const Scene& scene, unsigned outputs);
+/// Plan for an image of `scene`; `outputs` selects the channels to read back. Planning polls
+/// `stop` (sample grids, code generation) and throws gl::DrawCancelled when it says stop.
+RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop = {});
 
 /// Plan that traces each segment of `request` in its own fragment (the same program as a
 /// render of that solid, in segment mode). Segment i sits at texel (i % width, i / width).
-RenderPlan plan_intersect(const IntersectRequest& request);
+RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& stop = {});
 
 }  // namespace tpps

@@ -276,6 +276,7 @@ Scene parse_scene(const json& request) {
     throw UserError("solids", "expected 1 to " + std::to_string(kMaxSolids) + " solids, got " + std::to_string(solids.size()));
   check_expression_budget(solids, "solids");
   for (std::size_t i = 0; i < solids.size(); ++i) scene.solids.push_back(parse_solid(solids[i], join("solids", i), i));
+  check_scene_cost(scene.solids, "solids");  // each solid is within its limit; together too
   if (request.contains("camera")) scene.camera = parse_camera(request["camera"], "camera");
   if (request.contains("image")) scene.image = parse_image(request["image"], "image");
   if (request.contains("method")) scene.method = parse_method(request["method"], "method");

@@ -2,6 +2,7 @@
 
 #include "renderer/embedded.h"
 #include "renderer/error.h"
+#include "renderer/expr/tape.h"
 
 namespace tpps {
 
@@ -20,19 +21,28 @@ std::string method_file(Method method) {
 
 const std::string kVars[3] = {"p.x", "p.y", "p.z"};
 
-// Σ u_points[offset+k] · f_k, one term per line.
+// Σ u_points[offset+k] · f_k, one term per line; `locals` receives the group's shared
+// subexpressions (expr::to_glsl_group), one statement per line. Terms that are 0 are dropped.
 std::string weighted_sum(const Solid& s, std::size_t offset, const std::vector<expr::NodePtr>& f,
-                         const std::string& indent) {
-  std::string out;
-  bool first = true;
+                         const std::string& indent, const std::string& prefix, std::string& locals) {
+  expr::Tape tape;  // folds constants without walking a shared DAG once per path
+  std::vector<std::size_t> kept;
+  std::vector<expr::NodePtr> roots;
   for (std::size_t k = 0; k < f.size(); ++k) {
-    if (expr::is_constant(*f[k]) && expr::eval(*f[k], 0, 0, 0) == 0.0) continue;  // drops 0 terms
-    out += first ? "" : "\n" + indent + "+ ";
-    out += "u_points[" + std::to_string(offset + k) + "] * " + expr::to_glsl(*f[k], kVars) + "  /* " +
-           s.point_names[k] + " */";
-    first = false;
+    const int slot = tape.add(f[k]);
+    if (tape.is_number(slot) && tape.number(slot) == 0.0) continue;
+    kept.push_back(k);
+    roots.push_back(f[k]);
   }
-  return first ? "vec3(0.0)" : out;
+  const expr::GlslGroup group = expr::to_glsl_group(roots, kVars, prefix);
+  for (const std::string& line : group.locals) locals += "  " + line + "\n";
+  std::string out;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    out += i == 0 ? "" : "\n" + indent + "+ ";
+    out += "u_points[" + std::to_string(offset + kept[i]) + "] * " + group.expressions[i] + "  /* " +
+           s.point_names[kept[i]] + " */";
+  }
+  return kept.empty() ? "vec3(0.0)" : out;
 }
 
 std::string dispatch(const std::string& signature, const std::string& call_prefix, const std::string& args,
@@ -46,7 +56,8 @@ std::string dispatch(const std::string& signature, const std::string& call_prefi
 }
 }  // namespace
 
-std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderFeatures& features) {
+std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderFeatures& features,
+                                 const gl::StopToken& stop) {
   std::size_t total_points = 0;
   for (const Solid& s : solids) total_points += s.points.size();
   const std::string ns = std::to_string(solids.size());
@@ -71,17 +82,23 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   out += "\n";
   std::size_t offset = 0;
   for (std::size_t i = 0; i < solids.size(); ++i) {
+    gl::throw_if_stopped(stop);
     const Solid& s = solids[i];
     const std::string id = std::to_string(i);
     out += "// solid " + id + (s.preset.empty() ? " (weights)" : " (preset " + s.preset + ")") + "\n";
-    out += "vec3 solid_" + id + "(vec3 p) {\n  return " + weighted_sum(s, offset, s.weights, "       ") + ";\n}\n\n";
+    std::string locals;
+    const std::string sum = weighted_sum(s, offset, s.weights, "       ", "t", locals);
+    out += "vec3 solid_" + id + "(vec3 p) {\n" + locals + "  return " + sum + ";\n}\n\n";
     if (features.derivatives) {
       out += "// M and its partial derivatives dM/du, dM/dv, dM/dw (symbolic, from the weights).\n";
       out += "vec3 solid_eval_" + id + "(vec3 p, out mat3 dM) {\n";
       for (int var = 0; var < 3; ++var) {
+        gl::throw_if_stopped(stop);
         std::vector<expr::NodePtr> d;
         for (const auto& f : s.weights) d.push_back(expr::derivative(f, var));
-        out += "  dM[" + std::to_string(var) + "] = " + weighted_sum(s, offset, d, "          ") + ";\n";
+        std::string dlocals;
+        const std::string dsum = weighted_sum(s, offset, d, "          ", "d" + std::to_string(var) + "_", dlocals);
+        out += dlocals + "  dM[" + std::to_string(var) + "] = " + dsum + ";\n";
       }
       out += "  return solid_" + id + "(p);\n}\n\n";
     }
@@ -134,17 +151,18 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
 }
 
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
-                                      const ShaderFeatures& features) {
-  std::string program = shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features) +
+                                      const ShaderFeatures& features, const gl::StopToken& stop) {
+  std::string program = shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features, stop) +
                         shader_file("face_param.glsl") + "\n" + shader_file("pixel_ray.glsl") + "\n";
   for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
   program += shader_file(method_file(method)) + "\n";
   return method_info(method).rasterized ? program : program + shader_file("main.glsl");
 }
 
-std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features) {
+std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features,
+                           const gl::StopToken& stop) {
   if (!method_info(method).rasterized) return shader_file("footprint.vert.glsl");
-  return "#version 450 core\n" + generate_solids_glsl(solids, features) + shader_file("face_param.glsl") + "\n" +
+  return "#version 450 core\n" + generate_solids_glsl(solids, features, stop) + shader_file("face_param.glsl") + "\n" +
          shader_file("tessellate.vert.glsl");
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "renderer/scene.h"
+#include "renderer/stop_token.h"
 
 namespace tpps {
 
@@ -32,17 +33,21 @@ struct ShaderFeatures {
 };
 
 /// The generated part of a program: one function per solid, dispatch, counts.
-/// Only structure (weight expressions, point and plane counts) enters the text.
-std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderFeatures& features);
+/// Only structure (weight expressions, point and plane counts) enters the text. Subexpressions
+/// the weights (or their derivatives) share become locals (expr::to_glsl_group). Polls `stop`
+/// between solids and derivatives (throws gl::DrawCancelled).
+std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderFeatures& features,
+                                 const gl::StopToken& stop = {});
 
 /// The complete fragment program: prelude + solids + method + main, from shaders/*.glsl.
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
-                                      const ShaderFeatures& features);
+                                      const ShaderFeatures& features, const gl::StopToken& stop = {});
 
 /// The vertex program: the screen footprint's triangle fan or a full-viewport triangle for
 /// the ray methods (footprint.vert.glsl); for a rasterized
 /// method (tessellate) the generated solids and the tessellating vertex stage.
-std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features);
+std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features,
+                           const gl::StopToken& stop = {});
 
 /// 64-bit FNV-1a of a program's source: the program-cache key.
 std::uint64_t source_hash(const std::string& source);

@@ -72,6 +72,20 @@ double eval(const Node& node, double u, double v, double w);
 /// Throws std::invalid_argument for a malformed node (wrong operand count, non-finite number).
 std::string to_glsl(const Node& node, const std::string (&var_names)[3]);
 
+/// GLSL for expressions that go into one function body (a solid's weights; their derivatives):
+/// a subtree they reach more than once (the same node, as derivatives and "1 - the other
+/// weights" share them) whose text would be long, and text nested too deep for a compiler's
+/// parser, is computed once into a local `float <prefix><i>`, so the text grows linearly with
+/// the expressions' DAG, not with its unfolded tree. Everything else is written exactly as
+/// to_glsl writes it: expressions without such sharing or nesting give to_glsl's text and no
+/// locals. Throws std::invalid_argument for a null or malformed node.
+struct GlslGroup {
+  std::vector<std::string> locals;       // "float t0 = ...;", each after those it uses
+  std::vector<std::string> expressions;  // per root, in order
+};
+GlslGroup to_glsl_group(const std::vector<NodePtr>& roots, const std::string (&var_names)[3],
+                        const std::string& prefix);
+
 /// Canonical, fully parenthesised text of the expression (for hashing and messages).
 /// Same parenthesisation as to_glsl; numbers in shortest round-trip form, so parse(to_string(n))
 /// evaluates exactly like n (provided the re-parsed text stays within kMaxNesting).

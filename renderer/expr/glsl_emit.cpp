@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <unordered_map>
 
 #include "renderer/expr/expr.h"
 #include "renderer/expr/internal.h"
@@ -40,11 +41,22 @@ std::string glsl_float(double value) {
 
 // Appends to one output string (returning strings per node would copy each subtree's text
 // once per level above it, which is quadratic for long chains).
+using Locals = std::unordered_map<const Node*, std::string>;
+
 class Emitter {
  public:
-  Emitter(const std::string (&names)[3], std::string& out) : names_(names), out_(out) {}
+  /// `locals`: nodes already computed into named locals (written as the name), except `defining`.
+  Emitter(const std::string (&names)[3], std::string& out, const Locals* locals = nullptr,
+          const Node* defining = nullptr)
+      : names_(names), out_(out), locals_(locals), defining_(defining) {}
 
   void emit(const Node& node, bool bare = false) {
+    if (locals_ && &node != defining_) {
+      if (auto it = locals_->find(&node); it != locals_->end()) {
+        out_ += it->second;
+        return;
+      }
+    }
     detail::check_node(node);
     switch (node.op) {
       case Op::Number: out_ += glsl_float(node.value); return;
@@ -102,7 +114,7 @@ class Emitter {
     // Emit the base once, on its own (emitting it twice per level would be exponential for
     // nested powers); only binary operations differ between the bare and the wrapped form.
     std::string arg;
-    Emitter(names_, arg).emit(base, true);
+    Emitter(names_, arg, locals_).emit(base, true);
     const bool binary_op = base.op == Op::Add || base.op == Op::Sub || base.op == Op::Mul ||
                            base.op == Op::Div;
     const std::string b = binary_op ? "(" + arg + ")" : arg;
@@ -130,6 +142,68 @@ class Emitter {
 
   const std::string (&names_)[3];
   std::string& out_;
+  const Locals* locals_;
+  const Node* defining_;
+};
+
+// Shared subtrees at least this many nodes long become locals (shorter ones are repeated: at
+// most this many nodes per reference, so the text stays linear in the DAG's size).
+constexpr int kMinSharedNodes = 24;
+// Text nested deeper than this (parentheses and calls) becomes a local: compilers' parsers have
+// fixed stacks. Text from parse() nests at most about 2 * kMaxNesting + 2 deep, so it never does.
+constexpr int kMaxInlineDepth = 160;
+
+// Which nodes of the roots' DAG become locals, children before parents.
+class LocalPlanner {
+ public:
+  explicit LocalPlanner(const std::vector<NodePtr>& roots) {
+    for (const NodePtr& r : roots) count(*r);
+    for (const NodePtr& r : roots) plan(*r);
+  }
+  std::vector<const Node*> order;  // the locals, each after the locals its text uses
+
+ private:
+  struct Info {
+    int refs = 0;
+    bool planned = false, local = false;
+    long long size = 1;  // nodes of its text (a local counts 1)
+    int depth = 0;       // nesting of its text
+  };
+
+  void count(const Node& node) {
+    detail::check_node(node);
+    if (info_[&node].refs++ > 0) return;
+    for (const NodePtr& a : node.args) count(*a);
+  }
+
+  // Size and depth of `child` as its parent's text sees it.
+  std::pair<long long, int> inline_cost(const Node& child) {
+    const Info& c = info_[&child];
+    return c.local ? std::pair<long long, int>{1, 0} : std::pair<long long, int>{c.size, c.depth};
+  }
+
+  void plan(const Node& node) {
+    Info& self = info_[&node];
+    if (self.planned) return;
+    self.planned = true;
+    for (const NodePtr& a : node.args) plan(*a);
+    long long size = 1;
+    int depth = 0;
+    for (std::size_t i = 0; i < node.args.size(); ++i) {
+      const auto [s, d] = inline_cost(*node.args[i]);
+      size += s;
+      const bool chain = i == 0 && node.args.size() == 2 && node.op != Op::Call && same_chain(node.op, node.args[0]->op);
+      depth = std::max(depth, d + (chain ? 0 : 1));
+    }
+    Info& info = info_[&node];  // (the map may have rehashed)
+    info.size = size;
+    info.depth = depth;
+    const bool leaf = node.args.empty();
+    info.local = !leaf && ((info.refs >= 2 && size >= kMinSharedNodes) || depth >= kMaxInlineDepth);
+    if (info.local) order.push_back(&node);
+  }
+
+  std::unordered_map<const Node*, Info> info_;
 };
 
 }  // namespace
@@ -138,6 +212,28 @@ std::string to_glsl(const Node& node, const std::string (&var_names)[3]) {
   std::string out;
   Emitter(var_names, out).emit(node);
   return out;
+}
+
+GlslGroup to_glsl_group(const std::vector<NodePtr>& roots, const std::string (&var_names)[3],
+                        const std::string& prefix) {
+  for (const NodePtr& r : roots)
+    if (!r) throw std::invalid_argument("expr: null expression");
+  const LocalPlanner planner(roots);
+  GlslGroup group;
+  Locals locals;
+  for (const Node* node : planner.order) {
+    const std::string name = prefix + std::to_string(locals.size());
+    std::string line = "float " + name + " = ";
+    Emitter(var_names, line, &locals, node).emit(*node, true);
+    group.locals.push_back(line + ";");
+    locals.emplace(node, name);
+  }
+  for (const NodePtr& r : roots) {
+    std::string out;
+    Emitter(var_names, out, &locals).emit(*r);
+    group.expressions.push_back(std::move(out));
+  }
+  return group;
 }
 
 }  // namespace tpps::expr

@@ -13,26 +13,11 @@
 #include "renderer/gl/gl_api.h"
 #include "renderer/gl/platform.h"
 #include "renderer/render_plan.h"
+#include "renderer/stop_token.h"
 
 namespace tpps::gl {
 
-/// Thrown when a draw stops between tiles because it was cancelled or ran past its deadline.
-class DrawCancelled : public std::runtime_error {
- public:
-  explicit DrawCancelled(bool deadline)
-      : std::runtime_error(deadline ? "render passed its deadline" : "render cancelled"),
-        deadline_(deadline) {}
-  bool deadline() const { return deadline_; }
-
- private:
-  bool deadline_;
-};
-
-/// Why a draw may stop early: a flag someone else sets, and/or a deadline.
-struct StopToken {
-  const std::atomic<bool>* cancel = nullptr;
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-};
+// DrawCancelled and StopToken live in renderer/stop_token.h (planning stops with them too).
 
 class Driver {
  public:
