@@ -17,11 +17,13 @@ namespace tpps::detail {
 /// round-trips every number). Equal keys give equal samples.
 std::string solid_key(const Solid& solid);
 
-/// The last kEntries results by key, least recently used dropped first.
+/// The last kEntries results by key (at most kKeyBytes of keys), least recently used dropped
+/// first.
 template <class T>
 class SolidMemo {
  public:
-  static constexpr std::size_t kEntries = 16;
+  static constexpr std::size_t kEntries = 2 * 64;      // two requests of kMaxSolids solids
+  static constexpr std::size_t kKeyBytes = 1u << 20;  // a request's keys take at most ~40 KB
 
   std::optional<T> find(const std::string& key) {
     std::lock_guard lock(mutex_);
@@ -35,13 +37,18 @@ class SolidMemo {
 
   void put(std::string key, T value) {
     std::lock_guard lock(mutex_);
+    key_bytes_ += key.size();
     entries_.emplace_front(std::move(key), std::move(value));
-    if (entries_.size() > kEntries) entries_.pop_back();
+    while (entries_.size() > kEntries || (key_bytes_ > kKeyBytes && entries_.size() > 1)) {
+      key_bytes_ -= entries_.back().first.size();
+      entries_.pop_back();
+    }
   }
 
  private:
   std::mutex mutex_;
   std::list<std::pair<std::string, T>> entries_;
+  std::size_t key_bytes_ = 0;
 };
 
 }  // namespace tpps::detail

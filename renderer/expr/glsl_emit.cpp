@@ -147,7 +147,8 @@ class Emitter {
 };
 
 // Shared subtrees at least this many nodes long become locals (shorter ones are repeated: at
-// most this many nodes per reference, so the text stays linear in the DAG's size).
+// most this many nodes per reference, so the text stays linear in the DAG's size). 24 is the
+// smallest that leaves every example's and golden scene's program text as it was.
 constexpr int kMinSharedNodes = 24;
 // Text nested deeper than this (parentheses and calls) becomes a local: compilers' parsers have
 // fixed stacks. Text from parse() nests at most about 2 * kMaxNesting + 2 deep, so it never does.
@@ -195,12 +196,11 @@ class LocalPlanner {
       const bool chain = i == 0 && node.args.size() == 2 && node.op != Op::Call && same_chain(node.op, node.args[0]->op);
       depth = std::max(depth, d + (chain ? 0 : 1));
     }
-    Info& info = info_[&node];  // (the map may have rehashed)
-    info.size = size;
-    info.depth = depth;
+    self.size = size;  // (references into an unordered_map stay valid)
+    self.depth = depth;
     const bool leaf = node.args.empty();
-    info.local = !leaf && ((info.refs >= 2 && size >= kMinSharedNodes) || depth >= kMaxInlineDepth);
-    if (info.local) order.push_back(&node);
+    self.local = !leaf && ((self.refs >= 2 && size >= kMinSharedNodes) || depth >= kMaxInlineDepth);
+    if (self.local) order.push_back(&node);
   }
 
   std::unordered_map<const Node*, Info> info_;
