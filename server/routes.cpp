@@ -20,6 +20,7 @@ const std::vector<Route>& routes() {
   static const std::vector<Route> table = {
       {"POST", "/v1/render", "render", handlers::render},
       {"POST", "/v1/intersect", "intersect", handlers::intersect},
+      {"POST", "/v1/mesh", "mesh", handlers::mesh},
       {"GET", "/v1/presets", "presets", handlers::presets},
       {"GET", "/healthz", "healthz", handlers::healthz},
       {"GET", "/livez", "livez", handlers::livez},

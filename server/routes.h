@@ -57,6 +57,8 @@ namespace tpps::server::handlers {
 // routes_render.cpp
 void render(Service& service, const httplib::Request& req, httplib::Response& res);
 void intersect(Service& service, const httplib::Request& req, httplib::Response& res);
+// routes_mesh.cpp
+void mesh(Service& service, const httplib::Request& req, httplib::Response& res);
 // routes.cpp
 void presets(Service& service, const httplib::Request& req, httplib::Response& res);
 void healthz(Service& service, const httplib::Request& req, httplib::Response& res);
