@@ -4,6 +4,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/scene_set.h"
 #include "renderer/error.h"
 #include "renderer/json_text.h"
 #include "renderer/mesh_export.h"
@@ -13,6 +14,7 @@ namespace tpps::cli {
 static void register_mesh(CLI::App& app, int& exit_code) {
   struct Args {
     std::string scene, output, format;
+    std::vector<std::string> sets;
     double tolerance = 0.0;
     bool stats = false;
   };
@@ -26,11 +28,14 @@ static void register_mesh(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", args->output, "output file (.stl, .obj, .ply), or - for stdout")->required();
   cmd->add_option("--tolerance", args->tolerance, "chord tolerance in scene units (default 1e-4 of the diameter)");
   cmd->add_option("--format", args->format, "stl|obj|ply (default: from the output's extension, else stl)");
+  add_set_option(*cmd, args->sets);
   cmd->add_flag("--stats", args->stats, "print vertex/triangle counts and the volume on stderr");
   cmd->callback([args, &exit_code] {
     exit_code = guarded("mesh", [&] {
       MeshOptions options;
-      Scene scene = parse_mesh_request(parse_json_text(read_input(args->scene)), options);
+      nlohmann::json request = parse_json_text(read_input(args->scene));
+      apply_sets(request, args->sets);
+      Scene scene = parse_mesh_request(request, options);
       if (args->tolerance != 0.0) {
         if (!(args->tolerance > 0.0)) throw UserError("--tolerance", "expected a number > 0");
         options.tolerance = args->tolerance;

@@ -108,3 +108,19 @@ r = subprocess.run([TPPS, "mesh", os.path.join(SRC, "examples", "prism.json"), "
                    capture_output=True, text=True)
 assert r.returncode == 2 and "--output" in r.stderr, r.stderr
 print("ok bad input")
+
+# Pipelines: --set overrides a field, -o - writes to stdout.
+tet = os.path.join(TMP, "tet.json")
+with open(tet, "w") as f:
+    json.dump({"solids": [{"preset": "tetrahedron", "points": {"A": A, "B": B, "C": C, "D": D}}]}, f)
+r = subprocess.run([TPPS, "mesh", tet, "-o", "-", "--format", "obj", "--set", "/solids/0/points/D=[4,2,14]",
+                    "--set", "/mesh/tolerance=0.01"], capture_output=True)
+assert r.returncode == 0, r.stderr
+verts, tris = read_mesh(r.stdout, "obj")
+vol, _ = check_closed(verts, tris, "--set")
+d2 = abs(det(sub(B, A), sub(C, A), sub([4, 2, 14], A)))
+assert abs(vol - d2 / 6) <= 1e-9 * vol, (vol, d2 / 6)
+for bad_set in ("solids/0=1", "/solids/x/points=1"):
+    r = subprocess.run([TPPS, "mesh", tet, "-o", "-", "--set", bad_set], capture_output=True, text=True)
+    assert r.returncode == 2 and "--set" in r.stderr, (bad_set, r.returncode, r.stderr)
+print("ok --set, -o -")
