@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench/bench_e2e.h"
 #include "bench/bench_null.h"
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
@@ -102,7 +103,8 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "JSON rows");
   app.add_option("--examples", examples, "directory with the scene files");
   std::vector<std::string> only_methods, only_scenes;
-  bool no_accuracy = false;
+  bool no_accuracy = false, end_to_end_only = false;
+  app.add_flag("--end-to-end-only", end_to_end_only, "only the end-to-end rows (plan to encoded bytes, PNG and EXR)");
   app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march, tessellate)");
   app.add_option("--scene", only_scenes, "only these scenes (repeatable; tetrahedron, prism, cylinder-sector)");
   app.add_flag("--no-accuracy", no_accuracy, "skip the oracle comparison (timing experiments)");
@@ -118,8 +120,10 @@ int main(int argc, char** argv) {
 
   tpps::RenderDevice device(tpps::gl::platform_options_from_env({}));
   std::cerr << "tpps_bench on " << device.renderer() << " (" << device.backend() << ")\n";
+  // What a user waits for: the default method, from a parsed scene to encoded bytes.
+  const json end_to_end = tpps::bench::end_to_end_rows(device, examples, {"tetrahedron"}, repeats);
   json rows = json::array();
-  for (const std::string& name : scenes) {
+  for (const std::string& name : end_to_end_only ? std::vector<std::string>{} : scenes) {
     std::ifstream in(examples + "/" + name + ".json");
     if (!in) {
       std::cerr << "missing scene " << name << "\n";
@@ -189,7 +193,7 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream out(output + ".tmp");
-  out << json{{"rows", rows}, {"repeats", repeats}, {"quick", quick}}.dump(1) << "\n";
+  out << json{{"rows", rows}, {"end_to_end", end_to_end}, {"repeats", repeats}, {"quick", quick}}.dump(1) << "\n";
   out.close();
   std::rename((output + ".tmp").c_str(), output.c_str());
   std::cerr << "wrote " << output << "\n";

@@ -1,9 +1,13 @@
 // `tpps batch INPUT -o DIR`: many scenes (a directory, a JSONL file or a turntable) through
 // one GL context. Bad jobs are reported and skipped over; outputs are written atomically and
 // recorded in a manifest, so a killed batch resumes where it stopped.
+#include <algorithm>
 #include <chrono>
+#include <deque>
 #include <filesystem>
+#include <functional>
 #include <future>
+#include <thread>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -49,14 +53,20 @@ struct Outcome {
   std::optional<JobError> error;
 };
 
-/// A job whose draw is queued on the device (or, for CPU methods, already done).
+/// A job's encoded and written output (computed on an encoder thread).
+struct Written {
+  std::size_t size = 0;
+  std::string hash;
+  DrawStats stats;
+  double encode_ms = 0, write_ms = 0;
+};
+
+/// A job whose draw is queued on the device (or, for CPU methods, already done); an encoder
+/// thread waits for the frame, encodes, hashes and writes it.
 struct InFlight {
   std::size_t slot = 0;
   Clock::time_point start;
-  ImageFormat format = ImageFormat::Png;
-  Method method = Method::NewtonFd;
-  std::future<DrawResult> draw;
-  std::optional<RenderOutput> cpu;
+  std::future<Written> written;
 };
 
 class BatchRun {
@@ -172,7 +182,10 @@ class BatchRun {
   }
 
   void render_all() {
-    std::optional<InFlight> previous;
+    // Jobs in flight: the device draws them in order while up to `encoders` of them are
+    // encoded and written on their own threads; the manifest is updated here, in job order.
+    const std::size_t encoders = std::max(2u, std::thread::hardware_concurrency());
+    std::deque<InFlight> pending;
     for (std::size_t i = 0; i < jobs_.size(); ++i) {
       Outcome& o = outcomes_[i];
       if (o.status == "skipped") {
@@ -185,31 +198,49 @@ class BatchRun {
         fail(i, *jobs_[i].error);
         continue;
       }
-      std::optional<InFlight> current = start(i);
-      // Encode and write the previous frame while the device draws this one.
-      if (previous) finish(*previous);
-      previous = std::move(current);
+      if (std::optional<InFlight> current = start(i)) pending.push_back(std::move(*current));
+      while (pending.size() > encoders) {
+        finish(pending.front());
+        pending.pop_front();
+      }
     }
-    if (previous) finish(*previous);
+    for (InFlight& f : pending) finish(f);
   }
 
-  // Parses and plans job `i` and queues its draw; nullopt when it failed already.
+  // Parses and plans job `i`, queues its draw and hands the frame to an encoder thread;
+  // nullopt when it failed already.
   std::optional<InFlight> start(std::size_t i) {
     InFlight f;
     f.slot = i;
     f.start = Clock::now();
     first_start();
     try {
-      Scene scene = parse_scene(jobs_[i].request);
-      f.format = scene.image.format;
-      f.method = resolve_method(scene.method, scene.solids);
-      if (method_info(f.method).shader_file.empty()) {
-        f.cpu = render_scene(device(), scene);
+      const Scene scene = parse_scene(jobs_[i].request);
+      PreparedRender prepared = prepare_render(scene);
+      std::function<RenderedFrame()> frame;
+      if (prepared.plan) {
+        auto draw = std::make_shared<std::future<DrawResult>>(device().submit(std::move(*prepared.plan)));
+        frame = [draw, method = prepared.method, plan_ms = prepared.plan_ms] {
+          DrawResult d = draw->get();
+          return RenderedFrame{std::move(d.frame), std::move(d.stats), method, plan_ms};
+        };
       } else {
-        const unsigned outputs = f.format == ImageFormat::Png ? unsigned(kOutColor) : unsigned(kOutAll);
-        RenderPlan plan = plan_render(scene, outputs);
-        f.draw = device().submit(std::move(plan));
+        auto done = std::make_shared<RenderedFrame>(draw_prepared(device(), std::move(prepared)));
+        frame = [done] { return std::move(*done); };
       }
+      const std::string path = (fs::path(args_.output_dir) / outcomes_[i].output).string();
+      f.written = std::async(std::launch::async, [frame = std::move(frame), image = scene.image, path] {
+        Written w;
+        RenderOutput out = encode_rendered(frame(), image);
+        w.stats = out.stats;
+        w.encode_ms = out.encode_ms;
+        const auto w0 = Clock::now();
+        write_file_atomic(path, out.bytes);
+        w.size = out.bytes.size();
+        w.hash = content_hash({reinterpret_cast<const char*>(out.bytes.data()), out.bytes.size()});
+        w.write_ms = ms_between(w0, Clock::now());
+        return w;
+      });
       return f;
     } catch (const UserError& e) {
       fail(i, {e.path(), e.message(), e.kind()});
@@ -222,27 +253,14 @@ class BatchRun {
   void finish(InFlight& f) {
     Outcome& o = outcomes_[f.slot];
     try {
-      std::vector<unsigned char> bytes;
-      DrawStats stats;
-      if (f.cpu) {
-        stats = f.cpu->stats;
-        bytes = std::move(f.cpu->bytes);
-        o.encode_ms = f.cpu->encode_ms;
-      } else {
-        DrawResult drawn = f.draw.get();
-        stats = drawn.stats;
-        const auto t0 = Clock::now();
-        ImageMetadata meta{{"renderer", stats.renderer}, {"backend", stats.backend}, {"method", to_string(f.method)}};
-        bytes = encode_image(drawn.frame, f.format, meta);
-        o.encode_ms = ms_between(t0, Clock::now());
-      }
+      Written w = f.written.get();
+      const DrawStats& stats = w.stats;
+      o.encode_ms = w.encode_ms;
       const auto w0 = Clock::now();
-      write_file_atomic((fs::path(args_.output_dir) / o.output).string(), bytes);
-      manifest_.set(o.output, {o.request_hash, bytes.size(),
-                               content_hash({reinterpret_cast<const char*>(bytes.data()), bytes.size()})});
+      manifest_.set(o.output, {o.request_hash, w.size, w.hash});
       const std::string m = manifest_.to_json().dump(1);
       write_file_atomic(manifest_path_, std::vector<unsigned char>(m.begin(), m.end()));
-      o.write_ms = ms_between(w0, Clock::now());
+      o.write_ms = w.write_ms + ms_between(w0, Clock::now());
       o.has_stats = true;
       o.cache_hit = stats.cache_hit;
       o.compile_ms = stats.compile_ms;

@@ -1,5 +1,6 @@
 #pragma once
 // Frame: the float buffers a draw reads back (RGBA per pixel per channel group).
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -7,9 +8,13 @@ namespace tpps {
 
 /// Read-back results; a group is empty unless its bit was in RenderPlan::outputs.
 /// Rows start at the top for images (RenderPlan::flip_rows), in GL order otherwise.
+/// Colour comes in one of three widths: color8 (PNG), color16 (EXR) or color (floats).
 struct Frame {
   int width = 0, height = 0;
   std::vector<float> color;   // R, G, B, A
+  std::vector<unsigned char> color8;  // R, G, B, A as encode_png writes them (kOutColor8)
+  std::vector<std::uint16_t> color16; // R, G, B, A as IEEE half floats (kOutColorHalf)
+  std::vector<float> z;       // Z alone, one per pixel (kOutZ)
   std::vector<float> depth;   // Z, t_in, t_out, solid (-1 miss)
   std::vector<float> normal;  // N.x, N.y, N.z, iterations
   std::vector<float> entry;   // u, v, w, face (-1 miss)

@@ -1,5 +1,6 @@
 #include "renderer/render_api.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "renderer/cpu_methods.h"
@@ -20,31 +21,79 @@ std::string face_name(int face) {
   return face >= 0 && face < 6 ? names[face] : "none";
 }
 
-RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop) {
+unsigned image_outputs(const ImageOptions& image) {
+  if (image.format == ImageFormat::Png) return kOutColor8;
+  const unsigned ch = image.channels;
+  unsigned outputs = 0;
+  if (ch & kChColor) outputs |= kOutColorHalf;
+  if (ch & kChZ) outputs |= kOutZ;
+  if (ch & (kChN | kChIterations)) outputs |= kOutNormal;
+  if (ch & (kChFace | kChUvw)) outputs |= kOutEntry;
+  return outputs;
+}
+
+namespace {
+// The CPU methods fill float groups only: the same channels at full width.
+unsigned cpu_outputs(unsigned outputs) {
+  unsigned out = outputs & kOutAll;
+  if (outputs & (kOutColor8 | kOutColorHalf)) out |= kOutColor;
+  if (outputs & kOutZ) out |= kOutDepth;
+  return out;
+}
+
+void throw_if_stopped(const gl::StopToken& stop) {
+  if (stop.cancel && stop.cancel->load()) throw gl::DrawCancelled(false);
+  if (stop.deadline && Clock::now() > *stop.deadline) throw gl::DrawCancelled(true);
+}
+}  // namespace
+
+PreparedRender prepare_render(const Scene& scene, const gl::StopToken& stop) {
   const auto start = Clock::now();
-  RenderOutput out;
-  const unsigned outputs = scene.image.format == ImageFormat::Png ? unsigned(kOutColor) : unsigned(kOutAll & ~kOutIntervals);
-  const Method method = resolve_method(scene.method, scene.solids);
-  Frame frame;
-  if (method_info(method).shader_file.empty()) {  // a CPU method
+  throw_if_stopped(stop);
+  PreparedRender p;
+  p.method = resolve_method(scene.method, scene.solids);
+  if (method_info(p.method).shader_file.empty()) p.cpu_scene = scene;  // a CPU method
+  else p.plan = plan_render(scene, image_outputs(scene.image));
+  p.plan_ms = ms_since(start);
+  return p;
+}
+
+RenderedFrame draw_prepared(RenderDevice& device, PreparedRender prepared, const gl::StopToken& stop) {
+  RenderedFrame out;
+  out.method = prepared.method;
+  out.plan_ms = prepared.plan_ms;
+  if (prepared.cpu_scene) {
+    const Scene& scene = *prepared.cpu_scene;
     const auto cpu_start = Clock::now();
-    frame = exact_render(scene, outputs, stop);
+    out.frame = exact_render(scene, cpu_outputs(image_outputs(scene.image)), stop);
     out.stats.render_ms = ms_since(cpu_start);
     out.stats.renderer = "cpu";
     out.stats.backend = "cpu";
   } else {
-    RenderPlan plan = plan_render(scene, outputs);
-    out.plan_ms = ms_since(start);
-    DrawResult drawn = device.draw(std::move(plan), stop);
-    out.stats = drawn.stats;
-    frame = std::move(drawn.frame);
+    DrawResult drawn = device.draw(std::move(*prepared.plan), stop);
+    out.stats = std::move(drawn.stats);
+    out.frame = std::move(drawn.frame);
   }
-  out.method = method;
-  const auto encode_start = Clock::now();
-  ImageMetadata meta{{"renderer", out.stats.renderer}, {"backend", out.stats.backend}, {"method", to_string(method)}};
-  out.bytes = encode_image(frame, scene.image.format, meta);
-  out.content_type = scene.image.format == ImageFormat::Png ? "image/png" : "image/x-exr";
-  out.encode_ms = ms_since(encode_start);
+  return out;
+}
+
+RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image) {
+  const auto start = Clock::now();
+  RenderOutput out;
+  out.method = drawn.method;
+  out.plan_ms = drawn.plan_ms;
+  out.stats = std::move(drawn.stats);
+  ImageMetadata meta{{"renderer", out.stats.renderer}, {"backend", out.stats.backend}, {"method", to_string(out.method)}};
+  out.bytes = encode_image(drawn.frame, image, meta);
+  out.content_type = image.format == ImageFormat::Png ? "image/png" : "image/x-exr";
+  drawn.frame = Frame{};  // the pixels go now, not when the caller's copy of `drawn` does
+  out.encode_ms = ms_since(start);
+  return out;
+}
+
+RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop) {
+  const auto start = Clock::now();
+  RenderOutput out = encode_rendered(draw_prepared(device, prepare_render(scene, stop), stop), scene.image);
   out.total_ms = ms_since(start);
   return out;
 }
@@ -92,12 +141,15 @@ nlohmann::json intersect_segments(RenderDevice& device, const IntersectRequest& 
 }
 
 nlohmann::json stats_json(const RenderOutput& o) {
-  return {{"method", to_string(o.method)},     {"compile_ms", o.stats.compile_ms}, {"render_ms", o.stats.render_ms},
-          {"gpu_ms", o.stats.gpu_ms},         {"readback_ms", o.stats.readback_ms},
-          {"shaded_pixels", o.stats.shaded_pixels},
+  const DrawStats& st = o.stats;
+  const double parts = o.plan_ms + st.compile_ms + st.render_ms + st.readback_ms + o.encode_ms;
+  return {{"method", to_string(o.method)},     {"compile_ms", st.compile_ms}, {"render_ms", st.render_ms},
+          {"gpu_ms", st.gpu_ms},              {"readback_ms", st.readback_ms},
+          {"shaded_pixels", st.shaded_pixels},
           {"encode_ms", o.encode_ms},         {"plan_ms", o.plan_ms},
-          {"total_ms", o.total_ms},           {"cache_hit", o.stats.cache_hit},
-          {"renderer", o.stats.renderer},     {"backend", o.stats.backend}};
+          {"other_ms", std::max(0.0, o.total_ms - parts)},
+          {"total_ms", o.total_ms},           {"cache_hit", st.cache_hit},
+          {"renderer", st.renderer},          {"backend", st.backend}};
 }
 
 }  // namespace tpps

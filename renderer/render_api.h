@@ -1,6 +1,7 @@
 #pragma once
 // The two things a caller does with tpps, shared by the CLI and the HTTP service:
 // render a scene to image bytes, and intersect segments with a solid.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,39 @@ struct RenderOutput {
   Method method = Method::NewtonFd;  // the method that ran (auto resolved)
 };
 
-/// Plans, draws on `device` and encodes `scene` in its image.format.
+/// RenderPlan::outputs for an image answer: PNG the 8-bit colour target; EXR the targets its
+/// `image.channels` come from (colour as half floats, Z alone, N + iterations, u v w + face).
+unsigned image_outputs(const ImageOptions& image);
+
+/// A render ready for the device, built on the caller's thread: the plan (GPU methods) or
+/// the scene (CPU methods).
+struct PreparedRender {
+  Method method = Method::NewtonFd;
+  std::optional<RenderPlan> plan;  // GPU methods
+  std::optional<Scene> cpu_scene;  // CPU methods (they plan nothing)
+  double plan_ms = 0.0;
+};
+
+/// Resolves the method and plans `scene` (program source, uniforms, footprint). `stop` is
+/// checked before planning (and is there for checks inside it): gl::DrawCancelled.
+PreparedRender prepare_render(const Scene& scene, const gl::StopToken& stop = {});
+
+/// A drawn frame, not yet encoded.
+struct RenderedFrame {
+  Frame frame;
+  DrawStats stats;
+  Method method = Method::NewtonFd;
+  double plan_ms = 0.0;
+};
+
+/// What runs in the render queue: draws and reads back on `device` (or runs the CPU method)
+/// and nothing else.
+RenderedFrame draw_prepared(RenderDevice& device, PreparedRender prepared, const gl::StopToken& stop = {});
+
+/// Encodes a drawn frame as `image` says (format, channels, compression): the caller's thread.
+RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image);
+
+/// prepare_render, draw_prepared and encode_rendered in one call (CLI, tests).
 RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop = {});
 
 /// Each segment's answer from the request's method (GPU: one fragment per segment, the
@@ -40,7 +73,8 @@ nlohmann::json intersect_segments(RenderDevice& device, const IntersectRequest& 
 /// "u=0", "u=1", ..., "w=1" for face 0..5.
 std::string face_name(int face);
 
-/// The --stats object: compile/render/readback/encode/total ms and the renderer.
+/// The --stats object: total_ms and its parts (plan, compile, render, readback, encode and
+/// other: thread hand-offs, uniform upload), the method and the renderer.
 nlohmann::json stats_json(const RenderOutput& output);
 
 }  // namespace tpps

@@ -185,8 +185,10 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   variant.orthographic = cam.projection == Projection::Orthographic;
   variant.samples_per_axis = static_cast<int>(std::lround(std::sqrt(double(scene.image.samples))));
   variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
-  variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit)) != 0;
+  variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit | kOutZ)) != 0;
   variant.write_intervals = (outputs & kOutIntervals) != 0;
+  variant.want_normal = (outputs & (kOutColor | kOutColor8 | kOutColorHalf | kOutNormal)) != 0;  // shading or N
+  variant.color_unorm8 = (outputs & kOutColor8) != 0;
   Program prog = build_program(scene.solids, method, scene.method_options, "solids", false, variant);
   set_program(plan, scene.solids, method, prog);
   plan.width = scene.image.width;

@@ -23,7 +23,8 @@ struct UniformValue {
   std::vector<double> doubles;
 };
 
-/// Which read-back channels a caller needs (the program always writes all of them).
+/// Which read-back channels a caller needs; the program variant writes no more than these
+/// (WANT_NORMAL, WANT_PARAMS, WRITE_DATA, ...) and the driver draws into and reads only their targets.
 enum OutputMask : unsigned {
   kOutColor = 1u << 0,   // R G B A
   kOutDepth = 1u << 1,   // Z, t_in, t_out, solid
@@ -31,7 +32,10 @@ enum OutputMask : unsigned {
   kOutEntry = 1u << 3,   // uvw at entry, entry face
   kOutExit = 1u << 4,    // uvw at exit, exit face
   kOutIntervals = 1u << 5,  // intervals 2..4 and the interval count (two targets)
-  kOutAll = 63u,
+  kOutAll = 63u,           // the six float groups above
+  kOutColor8 = 1u << 6,    // R G B A as 8-bit unsigned (PNG), rounded on the GPU exactly as encode_png rounds floats
+  kOutColorHalf = 1u << 7, // R G B A as half floats (EXR)
+  kOutZ = 1u << 8,         // Z alone, one float per pixel (EXR)
 };
 
 /// A draw, ready for a backend.

@@ -9,6 +9,7 @@
 #include <glm/vec4.hpp>
 
 #include "renderer/expr/expr.h"
+#include "renderer/image_options.h"
 #include "renderer/methods.h"
 
 namespace tpps {
@@ -47,6 +48,9 @@ struct ImageOptions {
   ImageFormat format = ImageFormat::Png;
   glm::dvec4 background{0.0, 0.0, 0.0, 0.0};
   int samples = 1;  // rays per pixel: 1, 4, 9, 16 (stratified n x n); alpha = coverage
+  unsigned channels = kChAll;  // EXR: ImageChannel bits (PNG: always R G B A)
+  PngCompression png_compression = PngCompression::Fast;
+  ExrCompression exr_compression = ExrCompression::Zips;
 };
 
 /// Numeric knobs of the methods (the paper's constants as defaults).

@@ -241,7 +241,8 @@ CameraRequest parse_camera(const json& value, const std::string& path) {
 }
 
 ImageOptions parse_image(const json& value, const std::string& path) {
-  require_object(value, path, {"width", "height", "format", "background", "samples"});
+  require_object(value, path, {"width", "height", "format", "background", "samples", "channels", "png_compression",
+                               "exr_compression"});
   ImageOptions im;
   if (value.contains("width")) im.width = static_cast<int>(integer(value["width"], join(path, "width"), 1, kMaxImageSide));
   if (value.contains("height")) im.height = static_cast<int>(integer(value["height"], join(path, "height"), 1, kMaxImageSide));
@@ -260,6 +261,7 @@ ImageOptions parse_image(const json& value, const std::string& path) {
       throw UserError(join(path, "samples"), "expected 1, 4, 9 or 16 (an n x n grid), got " + std::to_string(im.samples));
   }
   if (value.contains("background")) im.background = vec4(value["background"], join(path, "background"), 0.0, 1.0);
+  parse_image_output(value, path, im);
   return im;
 }
 

@@ -61,6 +61,7 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   out += "const bool WANT_PARAMS = " + flag(features.want_params) + ";\n";
   out += "const bool WRITE_DATA = " + flag(features.write_data) + ";\n";
   out += "const bool WRITE_INTERVALS = " + flag(features.write_intervals) + ";\n";
+  out += "const bool COLOR_UNORM8 = " + flag(features.color_unorm8) + ";\n";
   out += "// Arithmetic type of the planes clip (method_options.precision).\n";
   out += features.fp64 ? "#define real double\n#define real3 dvec3\n#define real4 dvec4\n\n"
                        : "#define real float\n#define real3 vec3\n#define real4 vec4\n\n";
@@ -136,7 +137,8 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
                                       const ShaderFeatures& features) {
   std::string program = shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features) +
-                        shader_file("face_param.glsl") + "\n" + shader_file("pixel_ray.glsl") + "\n";
+                        shader_file("face_param.glsl") + "\n" + shader_file("pixel_ray.glsl") + "\n" +
+                        shader_file("color_output.glsl") + "\n";
   for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
   program += shader_file(method_file(method)) + "\n";
   return method_info(method).rasterized ? program : program + shader_file("main.glsl");

@@ -68,6 +68,11 @@ void Metrics::count_render(const std::string& kind, const StageTimes& t, std::op
   compile_seconds_ += t.compile_s;
 }
 
+void Metrics::add_render_busy(double seconds) {
+  std::lock_guard lock(mutex_);
+  busy_seconds_ += seconds;
+}
+
 void Metrics::count_rejected(const std::string& reason) {
   std::lock_guard lock(mutex_);
   ++rejected_[reason];
@@ -105,6 +110,9 @@ std::string Metrics::text() const {
   help(out, "tpps_gpu_context_renewals_total", "counter",
        "GL contexts replaced on purpose after many program compiles (llvmpipe keeps memory per compile).");
   out += "tpps_gpu_context_renewals_total " + std::to_string(context_renewals.load()) + "\n";
+  help(out, "tpps_render_busy_seconds_total", "counter",
+       "Time the render thread spent on jobs (compile, draw, read-back; CPU methods): its load is the rate.");
+  out += "tpps_render_busy_seconds_total " + number(busy_seconds_) + "\n";
   help(out, "tpps_compile_seconds_total", "counter", "Time spent compiling GL programs.");
   out += "tpps_compile_seconds_total " + number(compile_seconds_) + "\n";
   return out;

@@ -43,6 +43,9 @@ class Metrics {
   void count_render(const std::string& kind, const StageTimes& times, std::optional<bool> cache_hit);
   /// A job that did not produce a result: "queue_full", "deadline", "cancelled".
   void count_rejected(const std::string& reason);
+  /// Time the render queue's worker spent running a job (draw and read-back, or a CPU
+  /// method), whatever its outcome: busy seconds ÷ wall seconds is the render thread's load.
+  void add_render_busy(double seconds);
 
   std::atomic<long> queue_depth{0};        // jobs waiting for the render thread
   std::atomic<long> renders_in_flight{0};  // jobs on the render thread (0 or 1)
@@ -62,6 +65,7 @@ class Metrics {
   std::map<std::string, unsigned long long> rejected_;
   unsigned long long cache_hits_ = 0, cache_misses_ = 0;
   double compile_seconds_ = 0.0;
+  double busy_seconds_ = 0.0;
 };
 
 }  // namespace tpps::server

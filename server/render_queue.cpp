@@ -93,6 +93,7 @@ void RenderQueue::run(RenderDevice& device) {
     } catch (...) {
       error = std::current_exception();
     }
+    metrics_.add_render_busy(std::chrono::duration<double>(Clock::now() - job->started).count());
     metrics_.renders_in_flight = 0;
     job->finish(error);
   }

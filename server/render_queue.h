@@ -1,6 +1,7 @@
 #pragma once
-// RenderQueue: the bounded FIFO in front of the render thread. HTTP threads parse and
-// validate, then enqueue a job; one worker thread runs jobs in order on the RenderDevice
+// RenderQueue: the bounded FIFO in front of the render thread. HTTP threads parse, validate
+// and plan, then enqueue a job that only draws and reads back (they encode its frame once it
+// is done); one worker thread runs jobs in order on the RenderDevice
 // (which owns the GL context). A full queue refuses at once (the caller answers 503), so
 // memory and latency stay bounded under load. Each job carries a cancel flag (client gone)
 // and a deadline; a job whose deadline passes while waiting is dropped without touching GL.

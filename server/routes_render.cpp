@@ -72,12 +72,33 @@ HttpError context_lost(const ContextLost& e) {
           std::string("the GL context failed during this job and is being rebuilt; retry (") + e.what() + ")", "", 1};
 }
 
-// Queues `job` and waits for it, cancelling it when the client hangs up. Throws HttpError
-// for a full queue (503), a passed deadline (504) or a cancelled / dropped job.
-void run_job(Service& s, const httplib::Request& req, const std::shared_ptr<Job>& job) {
-  if (!s.device()) throw not_ready(s);
+// A stopped job as the HTTP answer: 504 past its deadline, 499 when the client left, 503
+// while shutting down. Counts the rejection.
+[[noreturn]] void stopped(Service& s, const Job& job, bool deadline, int budget_ms) {
+  if (deadline) {
+    s.metrics.count_rejected("deadline");
+    throw HttpError{504, "deadline_exceeded",
+                    "the job passed its deadline of " + std::to_string(budget_ms) +
+                        " ms (X-Deadline-Ms, at most --max-deadline-ms)", ""};
+  }
+  if (job.cancel.load()) {
+    s.metrics.count_rejected("cancelled");
+    throw HttpError{499, "client_closed_request", "the client closed the connection; the job was cancelled", ""};
+  }
+  throw HttpError{503, "shutting_down", "the service is shutting down", "", 1};
+}
+
+// The deadline of `job` from the request (X-Deadline-Ms or the default); returns the budget.
+int set_deadline(const Service& s, const httplib::Request& req, Job& job) {
   const int budget_ms = deadline_ms(s, req);
-  job->deadline = Clock::now() + std::chrono::milliseconds(budget_ms);
+  job.deadline = Clock::now() + std::chrono::milliseconds(budget_ms);
+  return budget_ms;
+}
+
+// Queues `job` (its deadline set) and waits for it, cancelling it when the client hangs up.
+// Throws HttpError for a full queue (503), a passed deadline (504) or a cancelled / dropped job.
+void run_job(Service& s, const httplib::Request& req, const std::shared_ptr<Job>& job, int budget_ms) {
+  if (!s.device()) throw not_ready(s);
   if (!s.queue.try_submit(job)) {
     s.metrics.count_rejected("queue_full");
     throw HttpError{503, "queue_full",
@@ -93,17 +114,7 @@ void run_job(Service& s, const httplib::Request& req, const std::shared_ptr<Job>
   try {
     std::rethrow_exception(job->error);
   } catch (const gl::DrawCancelled& e) {
-    if (e.deadline()) {
-      s.metrics.count_rejected("deadline");
-      throw HttpError{504, "deadline_exceeded",
-                      "the job passed its deadline of " + std::to_string(budget_ms) +
-                          " ms (X-Deadline-Ms, at most --max-deadline-ms)", ""};
-    }
-    if (job->cancel.load()) {
-      s.metrics.count_rejected("cancelled");
-      throw HttpError{499, "client_closed_request", "the client closed the connection; the job was cancelled", ""};
-    }
-    throw HttpError{503, "shutting_down", "the service is shutting down", "", 1};
+    stopped(s, *job, e.deadline(), budget_ms);
   } catch (const ContextLost& e) {
     s.metrics.count_rejected("gpu_context_lost");
     throw context_lost(e);
@@ -167,10 +178,31 @@ void render(Service& s, const httplib::Request& req, httplib::Response& res) {
     res.status = 304;
     return;
   }
-  auto out = std::make_shared<RenderOutput>();
+  // Planning and encoding run here, on this HTTP worker; the render queue only draws and
+  // reads back, so the next job draws while this one is encoded.
+  const auto start = Clock::now();
   auto job = std::make_shared<Job>();
-  job->work = [scene, out](RenderDevice& device, const gl::StopToken& stop) { *out = render_scene(device, *scene, stop); };
-  run_job(s, req, job);
+  const int budget_ms = set_deadline(s, req, *job);
+  auto prepared = std::make_shared<PreparedRender>();
+  try {
+    *prepared = prepare_render(*scene, {&job->cancel, job->deadline});
+  } catch (const gl::DrawCancelled& e) {
+    stopped(s, *job, e.deadline(), budget_ms);
+  }
+  auto drawn = std::make_shared<RenderedFrame>();
+  job->work = [prepared, drawn](RenderDevice& device, const gl::StopToken& stop) {
+    *drawn = draw_prepared(device, std::move(*prepared), stop);
+  };
+  run_job(s, req, job, budget_ms);
+  if (job->cancel.load()) stopped(s, *job, false, budget_ms);
+  if (Clock::now() > job->deadline) stopped(s, *job, true, budget_ms);
+  auto out = std::make_shared<RenderOutput>(encode_rendered(std::move(*drawn), scene->image));
+  out->total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  // A long encode: a client that left meanwhile gets no image (and counts as cancelled).
+  if (out->encode_ms > 20 && ConnectionWatch(req.local_addr, req.local_port, req.remote_addr, req.remote_port).closed()) {
+    job->cancel = true;
+    stopped(s, *job, false, budget_ms);
+  }
 
   const DrawStats& st = out->stats;
   StageTimes t{job->queue_wait_ms() / 1e3, st.compile_ms / 1e3, st.render_ms / 1e3, st.readback_ms / 1e3,
@@ -181,6 +213,8 @@ void render(Service& s, const httplib::Request& req, httplib::Response& res) {
   res.set_header("X-Render-Ms", ms(st.render_ms));
   res.set_header("X-Readback-Ms", ms(st.readback_ms));
   res.set_header("X-Encode-Ms", ms(out->encode_ms));
+  res.set_header("X-Plan-Ms", ms(out->plan_ms));
+  res.set_header("X-Total-Ms", ms(out->total_ms));
   res.set_header("X-Renderer", st.renderer);
   res.set_header("X-Backend", st.backend);
   res.set_header("X-Method", to_string(out->method));
@@ -198,13 +232,14 @@ void intersect(Service& s, const httplib::Request& req, httplib::Response& res) 
                     "segments"};
   auto answer = std::make_shared<json>();
   auto job = std::make_shared<Job>();
+  const int budget_ms = set_deadline(s, req, *job);
   auto work_ms = std::make_shared<double>(0.0);
   job->work = [request, answer, work_ms](RenderDevice& device, const gl::StopToken& stop) {
     const auto start = Clock::now();
     *answer = intersect_segments(device, *request, stop);
     *work_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   };
-  run_job(s, req, job);
+  run_job(s, req, job, budget_ms);
   s.metrics.count_render("intersect", {job->queue_wait_ms() / 1e3, 0, *work_ms / 1e3, 0, 0}, std::nullopt);
   res.set_header("X-Queue-Ms", ms(job->queue_wait_ms()));
   res.set_header("X-Render-Ms", ms(*work_ms));

@@ -48,7 +48,7 @@ void main() {
     }
   }
   if (first_solid < 0) {
-    out_color = u_background;
+    out_color = color_output(u_background);
     if (WRITE_DATA) {
       out_depth = vec4(positive_infinity(), -1.0, -1.0, -1.0);
       out_normal = vec4(0.0, 0.0, 0.0, float(iterations));
@@ -65,7 +65,7 @@ void main() {
   float coverage = float(covered) / float(n * n);
   float alpha = coverage + (1.0 - coverage) * u_background.a;
   vec3 rgb = (shaded_sum / float(n * n) + (1.0 - coverage) * u_background.a * u_background.rgb) / alpha;
-  out_color = vec4(rgb, alpha);
+  out_color = color_output(vec4(rgb, alpha));
   if (WRITE_DATA) {
     out_depth = vec4(first.t_in * first_length, first.t_in, first.t_out, float(first_solid));
     out_normal = vec4(first_normal, float(iterations));

@@ -22,7 +22,7 @@ void main() {
   vec3 normal = dot(across, across) > 0.0 ? normalize(across) : -normalize(D);
   if (dot(normal, D) > 0.0) normal = -normal;
   float lambert = max(dot(normal, -u_light_dir), 0.0);
-  out_color = vec4(solid_color(v_solid) * (0.15 + 0.85 * lambert), 1.0);
+  out_color = color_output(vec4(solid_color(v_solid) * (0.15 + 0.85 * lambert), 1.0));
   if (WRITE_DATA) {
     out_depth = vec4(t * length(D), t, t, float(v_solid));  // .z (t_out) from the second pass
     out_normal = vec4(normal, 0.0);

@@ -21,6 +21,7 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 constexpr std::size_t kMaxCachedPrograms = 24;
+constexpr GLenum kPackInvertMesa = 0x8758;  // GL_PACK_INVERT_MESA (GL_MESA_pack_invert)
 
 // Gives freed heap pages back to the system (glibc keeps them otherwise: a compiled and
 // deleted llvmpipe program leaves megabytes of free heap behind, which the soak saw as
@@ -44,6 +45,9 @@ Driver::Driver(std::unique_ptr<Platform> platform)
   gl_.GenFramebuffers(1, &fbo_);
   gl_.GenQueries(4, queries_);
   check("creating driver objects");
+  gl_.PixelStorei(kPackInvertMesa, GL_TRUE);  // an unknown enum: GL_INVALID_ENUM, nothing set
+  pack_invert_ = gl_.GetError() == GL_NO_ERROR;
+  if (pack_invert_) gl_.PixelStorei(kPackInvertMesa, GL_FALSE);
 }
 
 Driver::~Driver() {
@@ -52,6 +56,8 @@ Driver::~Driver() {
     gl_.DeleteTextures(kTargets, targets_);
     gl_.DeleteTextures(1, &depth_target_);
   }
+  if (color8_target_) gl_.DeleteTextures(1, &color8_target_);
+  if (color16_target_) gl_.DeleteTextures(1, &color16_target_);
   if (segment_textures_[0]) gl_.DeleteTextures(2, segment_textures_);
   gl_.DeleteQueries(4, queries_);
   gl_.DeleteFramebuffers(1, &fbo_);
@@ -138,6 +144,8 @@ void Driver::ensure_targets(int width, int height) {
     gl_.DeleteTextures(kTargets, targets_);
     gl_.DeleteTextures(1, &depth_target_);
   }
+  for (GLuint* t : {&color8_target_, &color16_target_})
+    if (*t) gl_.DeleteTextures(1, t), *t = 0;
   gl_.GenTextures(kTargets, targets_);
   gl_.GenTextures(1, &depth_target_);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
@@ -166,7 +174,32 @@ void Driver::ensure_targets(int width, int height) {
   }
   target_w_ = width;
   target_h_ = height;
+  attached_color_ = targets_[0];
   check("allocating render targets");
+}
+
+void Driver::attach_color_target(const RenderPlan& plan) {
+  GLuint color = targets_[0];
+  if (plan.outputs & (kOutColor8 | kOutColorHalf)) {
+    const bool bytes = plan.outputs & kOutColor8;
+    GLuint& t = bytes ? color8_target_ : color16_target_;
+    if (!t) {
+      gl_.GenTextures(1, &t);
+      gl_.BindTexture(GL_TEXTURE_2D, t);
+      gl_.TexImage2D(GL_TEXTURE_2D, 0, bytes ? GL_RGBA8 : GL_RGBA16F, target_w_, target_h_, 0, GL_RGBA,
+                     bytes ? GL_UNSIGNED_BYTE : GL_HALF_FLOAT, nullptr);
+      gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
+    color = t;
+  }
+  if (color == attached_color_) return;
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
+  attached_color_ = color;
+  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw InternalError("the 8-bit / half-float colour target is not supported (framebuffer incomplete)");
+  check("attaching the colour target");
 }
 
 void Driver::upload_segments(const RenderPlan& plan) {
@@ -265,7 +298,9 @@ std::array<float, 4> background_of(const RenderPlan& plan) {
 void Driver::clear_to_miss(const RenderPlan& plan) {
   // What main.glsl writes for a segment that misses every solid's bounds (0 iterations).
   const float inf = std::numeric_limits<float>::infinity();
-  const std::array<float, 4> bg = background_of(plan);
+  std::array<float, 4> bg = background_of(plan);
+  if (plan.outputs & kOutColor8)  // the byte encode_png writes for it (color_output.glsl)
+    for (float& c : bg) c = static_cast<float>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)) / 255.0f;
   const float clear[kTargets][4] = {
       {bg[0], bg[1], bg[2], bg[3]},
       {inf, -1, -1, -1}, {0, 0, 0, 0}, {0, 0, 0, -1}, {0, 0, 0, -1}, {-1, -1, -1, -1}, {-1, -1, -1, 0}};
@@ -345,6 +380,7 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   stats.backend = to_string(platform_->kind());
   GLuint program = program_for(plan, stats);
   ensure_targets(plan.width, plan.height);
+  attach_color_target(plan);
   upload_segments(plan);
   gl_.UseProgram(program);
   set_uniforms(program, plan);
@@ -353,8 +389,11 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   {  // draw only into the targets this plan reads back (fewer stores per fragment)
     GLenum buffers[kTargets];
     for (int i = 0; i < kTargets; ++i) {
-      const unsigned bit = i < 5 ? (1u << i) : unsigned(kOutIntervals);
-      buffers[i] = (i == 0 || (plan.outputs & bit)) ? GL_COLOR_ATTACHMENT0 + i : GL_NONE;
+      const unsigned bit = i == 0   ? unsigned(kOutColor | kOutColor8 | kOutColorHalf)
+                           : i == 1 ? unsigned(kOutDepth | kOutZ)
+                           : i < 5  ? (1u << i)
+                                    : unsigned(kOutIntervals);
+      buffers[i] = (plan.outputs & bit) ? GL_COLOR_ATTACHMENT0 + i : GL_NONE;
     }
     gl_.DrawBuffers(kTargets, buffers);
   }
@@ -371,38 +410,77 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
 
   const auto read_start = Clock::now();
   Frame frame;
-  frame.width = plan.width;
-  frame.height = plan.height;
-  // Groups in target order; the interval group spans targets 5 and 6 (interleaved per pixel).
-  std::vector<float>* groups[6] = {&frame.color, &frame.depth, &frame.normal, &frame.entry, &frame.exit, &frame.more};
-  const std::size_t row_floats = static_cast<std::size_t>(plan.width) * 4;
-  const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
-  std::vector<float> rows(row_floats * plan.height);
-  gl_.PixelStorei(GL_PACK_ALIGNMENT, 4);
-  auto read_target = [&](int target, float* out, std::size_t stride, std::size_t offset) {
-    gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + target);
-    gl_.ReadPixels(0, 0, plan.width, plan.height, GL_RGBA, GL_FLOAT, rows.data());
-    for (int y = 0; y < plan.height; ++y) {
-      const int src_row = plan.flip_rows ? plan.height - 1 - y : y;
-      const float* src = rows.data() + row_floats * src_row;
-      for (int x = 0; x < plan.width; ++x)
-        std::memcpy(out + (static_cast<std::size_t>(y) * plan.width + x) * stride + offset, src + 4 * x,
-                    4 * sizeof(float));
-    }
-  };
-  for (int i = 0; i < 5; ++i) {
-    if (!(plan.outputs & (1u << i))) continue;
-    groups[i]->resize(pixels * 4);
-    read_target(i, groups[i]->data(), 4, 0);
-  }
-  if (plan.outputs & kOutIntervals) {
-    frame.more.resize(pixels * 8);
-    read_target(5, frame.more.data(), 8, 0);
-    read_target(6, frame.more.data(), 8, 4);
-  }
+  read_back(plan, frame);
   check("reading back");
   stats.readback_ms = ms_since(read_start);
   return frame;
+}
+
+namespace {
+// Reverses the order of `rows` rows of `row_bytes` each, in place.
+void flip_in_place(void* data, std::size_t row_bytes, int rows) {
+  std::vector<unsigned char> tmp(row_bytes);
+  auto* bytes = static_cast<unsigned char*>(data);
+  for (int y = 0; y < rows / 2; ++y) {
+    unsigned char* a = bytes + row_bytes * y;
+    unsigned char* b = bytes + row_bytes * (rows - 1 - y);
+    std::memcpy(tmp.data(), a, row_bytes);
+    std::memcpy(a, b, row_bytes);
+    std::memcpy(b, tmp.data(), row_bytes);
+  }
+}
+}  // namespace
+
+void Driver::read_back(const RenderPlan& plan, Frame& frame) {
+  frame.width = plan.width;
+  frame.height = plan.height;
+  const std::size_t w = static_cast<std::size_t>(plan.width);
+  const std::size_t pixels = w * plan.height;
+  gl_.PixelStorei(GL_PACK_ALIGNMENT, 4);  // every row below is a multiple of 4 bytes
+  // Each target straight into its frame buffer at the width asked for; images get their rows
+  // reversed by the GL while it packs (GL_MESA_pack_invert) or by one row swap here.
+  const bool invert = plan.flip_rows && pack_invert_;
+  if (invert) gl_.PixelStorei(kPackInvertMesa, GL_TRUE);
+  auto read = [&](int target, GLenum format, GLenum type, void* out, std::size_t row_bytes) {
+    gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + target);
+    gl_.ReadPixels(0, 0, plan.width, plan.height, format, type, out);
+    if (plan.flip_rows && !invert) flip_in_place(out, row_bytes, plan.height);
+  };
+  if (plan.outputs & kOutColor8) {
+    frame.color8.resize(pixels * 4);
+    read(0, GL_RGBA, GL_UNSIGNED_BYTE, frame.color8.data(), w * 4);
+  } else if (plan.outputs & kOutColorHalf) {
+    frame.color16.resize(pixels * 4);
+    read(0, GL_RGBA, GL_HALF_FLOAT, frame.color16.data(), w * 8);
+  } else if (plan.outputs & kOutColor) {
+    frame.color.resize(pixels * 4);
+    read(0, GL_RGBA, GL_FLOAT, frame.color.data(), w * 16);
+  }
+  if (plan.outputs & kOutZ) {
+    frame.z.resize(pixels);
+    read(1, GL_RED, GL_FLOAT, frame.z.data(), w * 4);
+  }
+  std::vector<float>* groups[5] = {nullptr, &frame.depth, &frame.normal, &frame.entry, &frame.exit};
+  for (int i = 1; i < 5; ++i) {
+    if (!(plan.outputs & (1u << i))) continue;
+    groups[i]->resize(pixels * 4);
+    read(i, GL_RGBA, GL_FLOAT, groups[i]->data(), w * 16);
+  }
+  if (invert) gl_.PixelStorei(kPackInvertMesa, GL_FALSE);
+  if (plan.outputs & kOutIntervals) {  // targets 5 and 6 interleaved per pixel (8 floats)
+    frame.more.resize(pixels * 8);
+    std::vector<float> rows(pixels * 4);
+    for (int t = 0; t < 2; ++t) {
+      gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + 5 + t);
+      gl_.ReadPixels(0, 0, plan.width, plan.height, GL_RGBA, GL_FLOAT, rows.data());
+      for (int y = 0; y < plan.height; ++y) {
+        const int src_row = plan.flip_rows ? plan.height - 1 - y : y;
+        const float* src = rows.data() + w * 4 * src_row;
+        float* dst = frame.more.data() + w * 8 * y + 4 * t;
+        for (std::size_t x = 0; x < w; ++x) std::memcpy(dst + 8 * x, src + 4 * x, 4 * sizeof(float));
+      }
+    }
+  }
 }
 
 }  // namespace tpps::gl

@@ -54,6 +54,10 @@ class Driver {
  private:
   GLuint program_for(const RenderPlan& plan, DrawStats& stats);
   void ensure_targets(int width, int height);
+  // Attaches the colour target the plan's outputs name (float, half or 8-bit) at location 0.
+  void attach_color_target(const RenderPlan& plan);
+  // Reads the plan's outputs into `frame` (rows from the top for images).
+  void read_back(const RenderPlan& plan, Frame& frame);
   void upload_segments(const RenderPlan& plan);
   void set_uniforms(GLuint program, const RenderPlan& plan);
   void set_footprint(GLuint program, const RenderPlan& plan);  // footprint.vert.glsl's polygon
@@ -79,6 +83,9 @@ class Driver {
   static constexpr int kTargets = 7;
   GLuint targets_[kTargets] = {};
   GLuint depth_target_ = 0;  // 32-bit float depth: the ray parameter t (rasterized methods)
+  GLuint color8_target_ = 0, color16_target_ = 0;  // RGBA8 (PNG) and RGBA16F (EXR) colour, made when first asked for
+  GLuint attached_color_ = 0;  // the texture at GL_COLOR_ATTACHMENT0 now
+  bool pack_invert_ = false;   // GL_MESA_pack_invert: glReadPixels can write rows top first
   GLuint segment_textures_[2] = {};
   int target_w_ = 0, target_h_ = 0;
 };

@@ -1,0 +1,86 @@
+#include "renderer/image_options.h"
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/error.h"
+#include "renderer/json_fields.h"
+#include "renderer/scene.h"
+
+namespace tpps {
+
+using namespace json_fields;
+
+namespace {
+const std::vector<std::string> kPngNames = {"fast", "small"};
+const std::vector<std::string> kExrNames = {"none", "rle", "zips", "zip", "piz"};
+
+std::string listed(const std::vector<std::string>& names, const char* quote = "\"") {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + std::string(quote) + names[i] + quote;
+  return out;
+}
+
+// The index of `value` (a string) in `names`, or a UserError naming `path` with a suggestion.
+std::size_t one_of(const nlohmann::json& value, const std::string& path, const std::vector<std::string>& names) {
+  const std::string s = string(value, path);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == s) return i;
+  const std::string hint = nearest(s, names);
+  throw UserError(path, "unknown value \"" + s + "\"" + (hint.empty() ? "" : "; did you mean \"" + hint + "\"?") +
+                            " (expected one of " + listed(names) + ")");
+}
+}  // namespace
+
+const std::vector<std::string>& image_channel_names() {
+  static const std::vector<std::string> names = {"R", "G", "B", "A", "Z", "N", "iterations", "face", "u", "v", "w"};
+  return names;
+}
+
+std::string to_string(PngCompression c) { return kPngNames[static_cast<std::size_t>(c)]; }
+std::string to_string(ExrCompression c) { return kExrNames[static_cast<std::size_t>(c)]; }
+
+unsigned parse_image_channels(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_array())
+    throw UserError(path, "expected an array of channel names (" + listed(image_channel_names(), "") + "), got " +
+                              describe(value));
+  if (value.empty()) throw UserError(path, "expected at least one channel");
+  const std::vector<std::string>& names = image_channel_names();
+  unsigned mask = 0;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string where = join(path, i);
+    const std::string name = string(value[i], where);
+    std::size_t k = 0;
+    while (k < names.size() && names[k] != name) ++k;
+    if (k == names.size()) {
+      std::string hint = nearest(name, names);
+      if (hint.empty() && (name == "N.X" || name == "N.Y" || name == "N.Z")) hint = "N";
+      throw UserError(where, "unknown channel \"" + name + "\"" + (hint.empty() ? "" : "; did you mean \"" + hint + "\"?") +
+                                 " (expected any of " + listed(names, "") + ")");
+    }
+    if (mask & (1u << k)) throw UserError(where, "channel \"" + name + "\" is listed twice");
+    mask |= 1u << k;
+  }
+  return mask;
+}
+
+PngCompression parse_png_compression(const nlohmann::json& value, const std::string& path) {
+  return static_cast<PngCompression>(one_of(value, path, kPngNames));
+}
+
+ExrCompression parse_exr_compression(const nlohmann::json& value, const std::string& path) {
+  return static_cast<ExrCompression>(one_of(value, path, kExrNames));
+}
+
+void parse_image_output(const nlohmann::json& value, const std::string& path, ImageOptions& image) {
+  if (value.contains("png_compression"))
+    image.png_compression = parse_png_compression(value["png_compression"], join(path, "png_compression"));
+  if (value.contains("exr_compression"))
+    image.exr_compression = parse_exr_compression(value["exr_compression"], join(path, "exr_compression"));
+  if (!value.contains("channels")) return;
+  const std::string where = join(path, "channels");
+  image.channels = parse_image_channels(value["channels"], where);
+  if (image.format == ImageFormat::Png && image.channels != kChColor)
+    throw UserError(where, "a PNG holds exactly R, G, B and A; other channels need \"format\": \"exr\"");
+}
+
+}  // namespace tpps
