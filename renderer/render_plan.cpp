@@ -189,6 +189,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs) {
   variant.write_intervals = (outputs & kOutIntervals) != 0;
   variant.want_normal = (outputs & (kOutColor | kOutColor8 | kOutColorHalf | kOutNormal)) != 0;  // shading or N
   variant.color_unorm8 = (outputs & kOutColor8) != 0;
+  variant.color_half = (outputs & kOutColorHalf) != 0 && !variant.color_unorm8;
   Program prog = build_program(scene.solids, method, scene.method_options, "solids", false, variant);
   set_program(plan, scene.solids, method, prog);
   plan.width = scene.image.width;

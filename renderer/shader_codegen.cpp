@@ -62,6 +62,7 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   out += "const bool WRITE_DATA = " + flag(features.write_data) + ";\n";
   out += "const bool WRITE_INTERVALS = " + flag(features.write_intervals) + ";\n";
   out += "const bool COLOR_UNORM8 = " + flag(features.color_unorm8) + ";\n";
+  out += "const bool COLOR_HALF = " + flag(features.color_half) + ";\n";
   out += "// Arithmetic type of the planes clip (method_options.precision).\n";
   out += features.fp64 ? "#define real double\n#define real3 dvec3\n#define real4 dvec4\n\n"
                        : "#define real float\n#define real3 vec3\n#define real4 vec4\n\n";

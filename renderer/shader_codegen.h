@@ -22,6 +22,7 @@ struct ShaderFeatures {
   bool write_data = true;     // depth, normal, entry, exit targets
   bool write_intervals = true;
   bool color_unorm8 = false;  // out_color goes to an 8-bit target: round as encode_png does
+  bool color_half = false;    // out_color goes to a half-float target: round to nearest half
   bool derivatives = false;   // solid_eval(): M and dM/du, dM/dv, dM/dw
   bool bounds = false;        // per-solid bounding boxes (solid_span)
   bool face_bounds = false;   // per-face bounding boxes (face_may_hit)

@@ -301,6 +301,17 @@ void Driver::clear_to_miss(const RenderPlan& plan) {
   std::array<float, 4> bg = background_of(plan);
   if (plan.outputs & kOutColor8)  // the byte encode_png writes for it (color_output.glsl)
     for (float& c : bg) c = static_cast<float>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)) / 255.0f;
+  else if (plan.outputs & kOutColorHalf)  // the nearest half, ties to even (color_output.glsl)
+    for (float& c : bg) {
+      if (c == 0.0f) continue;
+      if (std::abs(c) < 6.103515625e-05f) {
+        c = std::nearbyint(c * 16777216.0f) / 16777216.0f;
+      } else {
+        int e = 0;
+        const float m = std::frexp(c, &e);
+        c = std::ldexp(std::nearbyint(m * 2048.0f) / 2048.0f, e);
+      }
+    }
   const float clear[kTargets][4] = {
       {bg[0], bg[1], bg[2], bg[3]},
       {inf, -1, -1, -1}, {0, 0, 0, 0}, {0, 0, 0, -1}, {0, 0, 0, -1}, {-1, -1, -1, -1}, {-1, -1, -1, 0}};

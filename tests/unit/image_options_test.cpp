@@ -68,7 +68,7 @@ TEST(ImageOptions, BadValuesNameTheirPath) {
   expect_error({{"format", "exr"}, {"channels", {"Z", 3}}}, "image.channels[1]", "string");
   expect_error({{"format", "exr"}, {"channels", {"Z", "R", "Z"}}}, "image.channels[2]", "listed twice");
   expect_error({{"channels", {"Z"}}}, "image.channels", "\"format\": \"exr\"");
-  expect_error({{"png_compression", "fastest"}}, "image.png_compression", "did you mean \"fast\"");
+  expect_error({{"png_compression", "fsat"}}, "image.png_compression", "did you mean \"fast\"");
   expect_error({{"png_compression", 1}}, "image.png_compression", "string");
   expect_error({{"exr_compression", "zip2"}}, "image.exr_compression", "did you mean");
   expect_error({{"exr_compression", "dwaa"}}, "image.exr_compression", "expected one of");

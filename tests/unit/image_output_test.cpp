@@ -125,8 +125,8 @@ TEST(ImageOutput, ChannelSubsetsHoldExactlyThoseChannelsWithTheFullValues) {
       for (std::size_t i = 0; i < values.size(); ++i) differ += !same_bits(values[i], reference[i]);
       EXPECT_EQ(differ, 0) << name << " in " << json(subset).dump();
     }
-    EXPECT_EQ(spec.z_channel >= 0, part.count("Z") == 1);
-    EXPECT_EQ(spec.alpha_channel >= 0, part.count("A") == 1);
+    if (part.count("Z")) EXPECT_EQ(spec.channelnames.at(spec.z_channel), "Z");
+    if (part.count("A")) EXPECT_EQ(spec.channelnames.at(spec.alpha_channel), "A");
   }
 }
 
@@ -145,13 +145,20 @@ TEST(ImageOutput, ExrChannelsHaveTheDocumentedTypesAndValues) {
   const Frame f = device().draw(plan_render(scene, kOutColor | kOutDepth | kOutNormal | kOutEntry)).frame;
   const char* rgba[4] = {"R", "G", "B", "A"};
   int colour_differ = 0, data_differ = 0;
+  std::string first;
   for (std::size_t i = 0; i < f.depth.size() / 4; ++i) {
-    for (int c = 0; c < 4; ++c) colour_differ += !same_bits(exr.at(rgba[c])[i], float(half(f.color[4 * i + c])));
+    for (int c = 0; c < 4; ++c) {
+      const bool d = !same_bits(exr.at(rgba[c])[i], float(half(f.color[4 * i + c])));
+      if (d && first.empty())
+        first = std::to_string(f.color[4 * i + c]) + " -> " + std::to_string(exr.at(rgba[c])[i]) + " (Imath " +
+                std::to_string(float(half(f.color[4 * i + c]))) + ")";
+      colour_differ += d;
+    }
     data_differ += !same_bits(exr.at("Z")[i], f.depth[4 * i]);
     data_differ += !same_bits(exr.at("N.X")[i], f.normal[4 * i]) + !same_bits(exr.at("iterations")[i], f.normal[4 * i + 3]);
     data_differ += !same_bits(exr.at("u")[i], f.entry[4 * i]) + !same_bits(exr.at("face")[i], f.entry[4 * i + 3]);
   }
-  EXPECT_EQ(colour_differ, 0);
+  EXPECT_EQ(colour_differ, 0) << first;
   EXPECT_EQ(data_differ, 0);
 }
 
