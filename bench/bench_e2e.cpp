@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 
+#include "renderer/image_encode.h"
 #include "renderer/render_api.h"
 #include "renderer/scene_json.h"
 
@@ -71,6 +73,51 @@ nlohmann::json end_to_end_rows(RenderDevice& device, const std::string& examples
                      row["encode_ms"].get<double>(), compile[0], bytes);
         rows.push_back(std::move(row));
       }
+    }
+  }
+  return rows;
+}
+
+namespace {
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
+}  // namespace
+
+nlohmann::json encoder_rows(RenderDevice& device, const std::string& examples, const std::string& name, int repeats) {
+  nlohmann::json rows = nlohmann::json::array();
+  std::ifstream in(examples + "/" + name + ".json");
+  if (!in) return rows;
+  nlohmann::json request = nlohmann::json::parse(in);
+  request["image"]["width"] = 1920;
+  request["image"]["height"] = 1080;
+  request.erase("method");
+  for (const char* format : {"png", "exr"}) {
+    request["image"]["format"] = format;
+    const Scene scene = parse_scene(request);
+    const RenderedFrame drawn = draw_prepared(device, prepare_render(scene));
+    const std::vector<std::string> names = std::string(format) == "png" ? std::vector<std::string>{"fast", "small"}
+                                                                        : std::vector<std::string>{"none", "rle", "zips", "zip", "piz"};
+    for (const std::string& c : names) {
+      ImageOptions image = scene.image;
+      if (image.format == ImageFormat::Png) image.png_compression = parse_png_compression(c, "c");
+      else image.exr_compression = parse_exr_compression(c, "c");
+      std::vector<double> wall, cpu;
+      std::size_t bytes = 0;
+      for (int i = 0; i < repeats; ++i) {
+        const auto t0 = Clock::now();
+        const double c0 = process_cpu_ms();
+        bytes = encode_image(drawn.frame, image, {}).size();
+        cpu.push_back(process_cpu_ms() - c0);
+        wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      }
+      nlohmann::json row = {{"format", format}, {"compression", c}, {"width", 1920}, {"height", 1080},
+                            {"encode_ms", median(wall)}, {"encode_cpu_ms", median(cpu)}, {"bytes", bytes}};
+      std::fprintf(stderr, "encoder %-3s %-5s 1920x1080: %7.1f ms (%7.1f ms CPU), %9zu bytes\n", format, c.c_str(),
+                   median(wall), median(cpu), bytes);
+      rows.push_back(std::move(row));
     }
   }
   return rows;

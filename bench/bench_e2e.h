@@ -15,4 +15,8 @@ namespace tpps::bench {
 nlohmann::json end_to_end_rows(RenderDevice& device, const std::string& examples,
                                const std::vector<std::string>& scenes, int repeats);
 
+/// Rows {format, compression, width, height, encode_ms, encode_cpu_ms, bytes}: one 1080p frame
+/// of the first scene encoded with every PNG and EXR compression (median of `repeats`).
+nlohmann::json encoder_rows(RenderDevice& device, const std::string& examples, const std::string& scene, int repeats);
+
 }  // namespace tpps::bench

@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> only_methods, only_scenes;
   bool no_accuracy = false, end_to_end_only = false;
   app.add_flag("--end-to-end-only", end_to_end_only, "only the end-to-end rows (plan to encoded bytes, PNG and EXR)");
+  bool encoders = false;
+  app.add_flag("--encoders", encoders, "also every PNG and EXR compression on one 1080p frame (encode ms, bytes)");
   app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march, tessellate)");
   app.add_option("--scene", only_scenes, "only these scenes (repeatable; tetrahedron, prism, cylinder-sector)");
   app.add_flag("--no-accuracy", no_accuracy, "skip the oracle comparison (timing experiments)");
@@ -122,6 +124,7 @@ int main(int argc, char** argv) {
   std::cerr << "tpps_bench on " << device.renderer() << " (" << device.backend() << ")\n";
   // What a user waits for: the default method, from a parsed scene to encoded bytes.
   const json end_to_end = tpps::bench::end_to_end_rows(device, examples, {"tetrahedron"}, repeats);
+  const json encoder = encoders ? tpps::bench::encoder_rows(device, examples, "tetrahedron", repeats) : json::array();
   json rows = json::array();
   for (const std::string& name : end_to_end_only ? std::vector<std::string>{} : scenes) {
     std::ifstream in(examples + "/" + name + ".json");
@@ -193,7 +196,7 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream out(output + ".tmp");
-  out << json{{"rows", rows}, {"end_to_end", end_to_end}, {"repeats", repeats}, {"quick", quick}}.dump(1) << "\n";
+  out << json{{"rows", rows}, {"end_to_end", end_to_end}, {"encoders", encoder}, {"repeats", repeats}, {"quick", quick}}.dump(1) << "\n";
   out.close();
   std::rename((output + ".tmp").c_str(), output.c_str());
   std::cerr << "wrote " << output << "\n";

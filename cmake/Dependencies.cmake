@@ -9,6 +9,7 @@ find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(GTest REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+find_package(PNG REQUIRED)                # PNG encoding with zlib's RLE strategy (image_encode.cpp)
 # Debian's OpenImageIO config lists a non-existent opencv4 include directory.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER _oiio_inc EXCLUDE REGEX "opencv4")

@@ -5,11 +5,17 @@
 #include <cstring>
 #include <thread>
 
+#include <csetjmp>
+
+#include <png.h>
+#include <zlib.h>
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/half.h>
 
 #include "renderer/error.h"
+#include "renderer/large_buffer.h"
 
 namespace tpps {
 
@@ -18,17 +24,6 @@ namespace {
 void add_metadata(OIIO::ImageSpec& spec, const ImageMetadata& meta) {
   spec.attribute("Software", std::string("tpps ") + TPPS_VERSION);
   for (const auto& [key, value] : meta) spec.attribute("tpps:" + key, value);
-}
-
-std::vector<unsigned char> write(const std::string& fake_name, const OIIO::ImageSpec& spec,
-                                 OIIO::TypeDesc type, const void* pixels) {
-  std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput proxy(bytes);
-  auto out = OIIO::ImageOutput::create(fake_name, &proxy);
-  if (!out) throw InternalError("OpenImageIO cannot create a writer for " + fake_name + ": " + OIIO::geterror());
-  if (!out->open(fake_name, spec) || !out->write_image(type, pixels) || !out->close())
-    throw InternalError("encoding " + fake_name + " failed: " + out->geterror());
-  return bytes;
 }
 
 // The EXR writer's worker threads, set once for the process (OpenEXR compresses blocks of
@@ -43,22 +38,88 @@ void set_exr_threads() {
 
 }  // namespace
 
+namespace {
+
+// libpng output into a byte vector (a failed allocation becomes a png_error, as libpng wants).
+void append_png_bytes(png_structp png, png_bytep data, png_size_t size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
+  try {
+    out->insert(out->end(), data, data + size);
+  } catch (...) {
+    png_error(png, "out of memory");
+  }
+}
+void flush_png(png_structp) {}
+
+// Writes 8-bit RGBA rows (top first) as a PNG into `out`; false on a libpng error. Only plain
+// data lives in this frame (libpng reports errors by longjmp).
+bool write_png(std::vector<unsigned char>* out, const unsigned char* rgba, int width, int height,
+               PngCompression compression, const std::vector<png_text>& text) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  png_bytepp rows = nullptr;
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_free(png, rows);
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, out, append_png_bytes, flush_png);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGBA,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (compression == PngCompression::Fast) {
+    // One row filter and run-length matching: renders are mostly runs (background, flat
+    // faces), which the Up filter turns into zeros; ~5x quicker than `small`, ~1.4x larger.
+    png_set_compression_level(png, 1);
+    png_set_compression_strategy(png, Z_RLE);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  } else {
+    png_set_compression_level(png, 6);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
+  }
+  if (!text.empty()) png_set_text(png, info, const_cast<png_textp>(text.data()), static_cast<int>(text.size()));
+  png_write_info(png, info);
+  rows = static_cast<png_bytepp>(png_malloc(png, sizeof(png_bytep) * static_cast<std::size_t>(height)));
+  for (int y = 0; y < height; ++y)
+    rows[y] = const_cast<png_bytep>(rgba + static_cast<std::size_t>(y) * width * 4);
+  png_write_image(png, rows);
+  png_write_end(png, info);
+  png_free(png, rows);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
 std::vector<unsigned char> encode_png(const Frame& frame, const ImageMetadata& meta, PngCompression compression) {
   if (frame.color8.empty() && frame.color.empty()) throw InternalError("encode_png: frame has no colour channels");
-  OIIO::ImageSpec spec(frame.width, frame.height, 4, OIIO::TypeDesc::UINT8);
-  spec.alpha_channel = 3;
-  add_metadata(spec, meta);
-  if (compression == PngCompression::Fast) {
-    spec.attribute("png:compressionLevel", 1);
-    spec.attribute("png:filter", 32);  // PNG_FILTER_UP: one filter, no per-row search
+  std::vector<unsigned char> converted;
+  const unsigned char* rgba = frame.color8.data();
+  if (frame.color8.empty()) {
+    converted.resize(frame.color.size());
+    for (std::size_t i = 0; i < converted.size(); ++i) {
+      float c = std::isfinite(frame.color[i]) ? std::clamp(frame.color[i], 0.0f, 1.0f) : 0.0f;
+      converted[i] = static_cast<unsigned char>(std::lround(c * 255.0f));
+    }
+    rgba = converted.data();
   }
-  if (!frame.color8.empty()) return write("image.png", spec, OIIO::TypeDesc::UINT8, frame.color8.data());
-  std::vector<unsigned char> pixels(frame.color.size());
-  for (std::size_t i = 0; i < pixels.size(); ++i) {
-    float c = std::isfinite(frame.color[i]) ? std::clamp(frame.color[i], 0.0f, 1.0f) : 0.0f;
-    pixels[i] = static_cast<unsigned char>(std::lround(c * 255.0f));
+  // Metadata as tEXt chunks (what OpenImageIO reads back as attributes).
+  std::vector<std::pair<std::string, std::string>> pairs = {{"Software", std::string("tpps ") + TPPS_VERSION}};
+  for (const auto& [key, value] : meta) pairs.emplace_back("tpps:" + key, value);
+  std::vector<png_text> text;
+  for (auto& [key, value] : pairs) {
+    png_text t{};
+    t.compression = PNG_TEXT_COMPRESSION_NONE;
+    t.key = key.data();
+    t.text = value.data();
+    t.text_length = value.size();
+    text.push_back(t);
   }
-  return write("image.png", spec, OIIO::TypeDesc::UINT8, pixels.data());
+  std::vector<unsigned char> bytes;
+  bytes.reserve(frame.color8.size() / 8 + 4096);
+  if (!write_png(&bytes, rgba, frame.width, frame.height, compression, text))
+    throw InternalError("encoding the PNG failed (libpng)");
+  return bytes;
 }
 
 const std::vector<std::string>& exr_channel_names() {
@@ -123,21 +184,6 @@ std::vector<unsigned char> encode_exr(const Frame& frame, const ImageMetadata& m
   add(9, group(frame.entry, 3), false);                                         // face
   for (std::size_t c = 0; c < 3; ++c) add(10 + c, group(frame.entry, c), false);  // u v w
 
-  std::vector<unsigned char> pixels(n * pixel_bytes);
-  for (std::size_t ch = 0; ch < sources.size(); ++ch) {  // channel by channel: strided copies
-    const Source& src = sources[ch];
-    unsigned char* dst = pixels.data() + offsets[ch];
-    if (src.halves) {
-      for (std::size_t i = 0; i < n; ++i, dst += pixel_bytes) std::memcpy(dst, src.halves + 4 * i, 2);
-    } else if (formats[ch] == OIIO::TypeDesc::HALF) {
-      for (std::size_t i = 0; i < n; ++i, dst += pixel_bytes) {
-        const std::uint16_t h = half(src.floats[src.stride * i]).bits();
-        std::memcpy(dst, &h, 2);
-      }
-    } else {
-      for (std::size_t i = 0; i < n; ++i, dst += pixel_bytes) std::memcpy(dst, src.floats + src.stride * i, 4);
-    }
-  }
   OIIO::ImageSpec spec(frame.width, frame.height, static_cast<int>(names.size()), OIIO::TypeDesc::FLOAT);
   spec.channelnames = names;
   spec.channelformats = formats;
@@ -147,9 +193,45 @@ std::vector<unsigned char> encode_exr(const Frame& frame, const ImageMetadata& m
     if (names[ch] == "A") spec.alpha_channel = static_cast<int>(ch);
     if (names[ch] == "Z") spec.z_channel = static_cast<int>(ch);
   }
-  spec.attribute("compression", to_string(compression));
+  // zip/zips at zlib level 1: on render data ~2x quicker than the default level, ~15 % larger.
+  const std::string name = to_string(compression);
+  spec.attribute("compression", name == "zip" || name == "zips" ? name + ":1" : name);
   add_metadata(spec, meta);
-  return write("image.exr", spec, OIIO::TypeDesc::UNKNOWN, pixels.data());
+
+  std::vector<unsigned char> bytes;
+  if (compression == ExrCompression::None) resize_large(bytes, n * pixel_bytes + (64u << 10)), bytes.clear();
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create("image.exr", &proxy);
+  if (!out || !out->open("image.exr", spec))
+    throw InternalError("encoding image.exr failed: " + (out ? out->geterror() : OIIO::geterror()));
+  // Interleaved a band of rows at a time into one small buffer (cache-resident, reused), each
+  // band 16 compression blocks deep so OpenEXR's threads share it.
+  const int band = 256;
+  const std::size_t w = static_cast<std::size_t>(frame.width);
+  std::vector<unsigned char> rows(w * std::min(band, frame.height) * pixel_bytes);
+  for (int y0 = 0; y0 < frame.height; y0 += band) {
+    const int y1 = std::min(frame.height, y0 + band);
+    const std::size_t p0 = w * y0, count = w * (y1 - y0);
+    for (std::size_t i = 0; i < count; ++i) {
+      unsigned char* dst = rows.data() + i * pixel_bytes;
+      const std::size_t p = p0 + i;
+      for (std::size_t ch = 0; ch < sources.size(); ++ch) {
+        const Source& src = sources[ch];
+        if (src.halves) {
+          std::memcpy(dst + offsets[ch], src.halves + 4 * p, 2);
+        } else if (formats[ch] == OIIO::TypeDesc::HALF) {
+          const std::uint16_t h = half(src.floats[src.stride * p]).bits();
+          std::memcpy(dst + offsets[ch], &h, 2);
+        } else {
+          std::memcpy(dst + offsets[ch], src.floats + src.stride * p, 4);
+        }
+      }
+    }
+    if (!out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::UNKNOWN, rows.data()))
+      throw InternalError("encoding image.exr failed: " + out->geterror());
+  }
+  if (!out->close()) throw InternalError("encoding image.exr failed: " + out->geterror());
+  return bytes;
 }
 
 std::vector<unsigned char> encode_image(const Frame& frame, const ImageOptions& image, const ImageMetadata& meta) {

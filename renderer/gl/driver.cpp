@@ -12,6 +12,7 @@
 
 #include "renderer/error.h"
 #include "renderer/gl/glsl_validate.h"
+#include "renderer/large_buffer.h"
 
 namespace tpps::gl {
 
@@ -52,12 +53,7 @@ Driver::Driver(std::unique_ptr<Platform> platform)
 
 Driver::~Driver() {
   for (auto& [key, cached] : programs_) gl_.DeleteProgram(cached.program);
-  if (target_w_) {
-    gl_.DeleteTextures(kTargets, targets_);
-    gl_.DeleteTextures(1, &depth_target_);
-  }
-  if (color8_target_) gl_.DeleteTextures(1, &color8_target_);
-  if (color16_target_) gl_.DeleteTextures(1, &color16_target_);
+  for (auto& [key, texture] : textures_) gl_.DeleteTextures(1, &texture);
   if (segment_textures_[0]) gl_.DeleteTextures(2, segment_textures_);
   gl_.DeleteQueries(4, queries_);
   gl_.DeleteFramebuffers(1, &fbo_);
@@ -140,66 +136,74 @@ GLuint Driver::program_for(const RenderPlan& plan, DrawStats& stats) {
 
 void Driver::ensure_targets(int width, int height) {
   if (width == target_w_ && height == target_h_) return;
-  if (target_w_) {
-    gl_.DeleteTextures(kTargets, targets_);
-    gl_.DeleteTextures(1, &depth_target_);
-  }
-  for (GLuint* t : {&color8_target_, &color16_target_})
-    if (*t) gl_.DeleteTextures(1, t), *t = 0;
-  gl_.GenTextures(kTargets, targets_);
-  gl_.GenTextures(1, &depth_target_);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  for (int i = 0; i < kTargets; ++i) {
-    gl_.BindTexture(GL_TEXTURE_2D, targets_[i]);
-    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
-    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, targets_[i], 0);
-  }
-  gl_.BindTexture(GL_TEXTURE_2D, depth_target_);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, width, height, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_target_, 0);
-  GLenum buffers[kTargets];
-  for (int i = 0; i < kTargets; ++i) buffers[i] = GL_COLOR_ATTACHMENT0 + i;
-  gl_.DrawBuffers(kTargets, buffers);
-  GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
-  if (status != GL_FRAMEBUFFER_COMPLETE) {
-    gl_.DeleteTextures(kTargets, targets_);
-    gl_.DeleteTextures(1, &depth_target_);
-    target_w_ = target_h_ = 0;
-    throw InternalError("float render targets " + std::to_string(width) + "x" +
-                        std::to_string(height) + " are not supported (framebuffer incomplete)");
-  }
+  for (int i = 0; i <= kTargets; ++i)
+    if (attached_[i]) {
+      const GLenum point = i < kTargets ? GL_COLOR_ATTACHMENT0 + i : GL_DEPTH_ATTACHMENT;
+      gl_.FramebufferTexture2D(GL_FRAMEBUFFER, point, GL_TEXTURE_2D, 0, 0);
+      attached_[i] = 0;
+    }
+  for (auto& [key, texture] : textures_) gl_.DeleteTextures(1, &texture);
+  textures_.clear();
   target_w_ = width;
   target_h_ = height;
-  attached_color_ = targets_[0];
-  check("allocating render targets");
+  check("resizing render targets");
 }
 
-void Driver::attach_color_target(const RenderPlan& plan) {
-  GLuint color = targets_[0];
-  if (plan.outputs & (kOutColor8 | kOutColorHalf)) {
-    const bool bytes = plan.outputs & kOutColor8;
-    GLuint& t = bytes ? color8_target_ : color16_target_;
-    if (!t) {
-      gl_.GenTextures(1, &t);
-      gl_.BindTexture(GL_TEXTURE_2D, t);
-      gl_.TexImage2D(GL_TEXTURE_2D, 0, bytes ? GL_RGBA8 : GL_RGBA16F, target_w_, target_h_, 0, GL_RGBA,
-                     bytes ? GL_UNSIGNED_BYTE : GL_HALF_FLOAT, nullptr);
-      gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    }
-    color = t;
+GLuint Driver::target_texture(int location, GLenum internal_format) {
+  GLuint& texture = textures_[{location, internal_format}];
+  if (texture) return texture;
+  gl_.GenTextures(1, &texture);
+  gl_.BindTexture(GL_TEXTURE_2D, texture);
+  switch (internal_format) {
+    case GL_RGBA8: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, target_w_, target_h_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr); break;
+    case GL_RGBA16F: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, target_w_, target_h_, 0, GL_RGBA, GL_HALF_FLOAT, nullptr); break;
+    case GL_R32F: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_R32F, target_w_, target_h_, 0, GL_RED, GL_FLOAT, nullptr); break;
+    case GL_DEPTH_COMPONENT32F:
+      gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, target_w_, target_h_, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+      break;
+    default: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, target_w_, target_h_, 0, GL_RGBA, GL_FLOAT, nullptr); break;
   }
-  if (color == attached_color_) return;
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  check("allocating a render target");
+  return texture;
+}
+
+namespace {
+// The internal format of colour location `i` for `outputs`, or 0 when the plan does not draw there.
+GLenum target_format(unsigned outputs, int i) {
+  switch (i) {
+    case 0:
+      return (outputs & kOutColor8) ? GL_RGBA8 : (outputs & kOutColorHalf) ? GL_RGBA16F : (outputs & kOutColor) ? GL_RGBA32F : 0;
+    case 1: return (outputs & kOutDepth) ? GL_RGBA32F : (outputs & kOutZ) ? GL_R32F : 0;  // Z alone: one float
+    case 5:
+    case 6: return (outputs & kOutIntervals) ? GL_RGBA32F : 0;
+    default: return (outputs & (1u << i)) ? GL_RGBA32F : 0;
+  }
+}
+}  // namespace
+
+void Driver::attach_targets(const RenderPlan& plan) {
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
-  attached_color_ = color;
-  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw InternalError("the 8-bit / half-float colour target is not supported (framebuffer incomplete)");
-  check("attaching the colour target");
+  bool changed = false;
+  GLenum buffers[kTargets];
+  for (int i = 0; i <= kTargets; ++i) {
+    const GLenum format = i < kTargets ? target_format(plan.outputs, i) : plan.rasterized ? GL_DEPTH_COMPONENT32F : 0;
+    if (i < kTargets) buffers[i] = format ? GL_COLOR_ATTACHMENT0 + i : GL_NONE;
+    if (!format) continue;  // an attachment nobody draws into may stay: its draw buffer is GL_NONE
+    const GLuint texture = target_texture(i < kTargets ? i : -1, format);
+    if (attached_[i] == texture) continue;
+    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, i < kTargets ? GL_COLOR_ATTACHMENT0 + i : GL_DEPTH_ATTACHMENT,
+                             GL_TEXTURE_2D, texture, 0);
+    attached_[i] = texture;
+    changed = true;
+  }
+  gl_.DrawBuffers(kTargets, buffers);
+  if (changed && gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw InternalError("render targets " + std::to_string(target_w_) + "x" + std::to_string(target_h_) +
+                        " are not supported (framebuffer incomplete)");
+  check("attaching render targets");
 }
 
 void Driver::upload_segments(const RenderPlan& plan) {
@@ -391,23 +395,11 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   stats.backend = to_string(platform_->kind());
   GLuint program = program_for(plan, stats);
   ensure_targets(plan.width, plan.height);
-  attach_color_target(plan);
-  upload_segments(plan);
+  attach_targets(plan);  // only the targets this plan reads back (fewer stores per fragment)
+  upload_segments(plan);  // after: attaching may bind textures on unit 0
   gl_.UseProgram(program);
   set_uniforms(program, plan);
   set_footprint(program, plan);
-  gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  {  // draw only into the targets this plan reads back (fewer stores per fragment)
-    GLenum buffers[kTargets];
-    for (int i = 0; i < kTargets; ++i) {
-      const unsigned bit = i == 0   ? unsigned(kOutColor | kOutColor8 | kOutColorHalf)
-                           : i == 1 ? unsigned(kOutDepth | kOutZ)
-                           : i < 5  ? (1u << i)
-                                    : unsigned(kOutIntervals);
-      buffers[i] = (plan.outputs & bit) ? GL_COLOR_ATTACHMENT0 + i : GL_NONE;
-    }
-    gl_.DrawBuffers(kTargets, buffers);
-  }
   gl_.BindVertexArray(vao_);
   gl_.Viewport(0, 0, plan.width, plan.height);
   const auto start = Clock::now();
@@ -458,28 +450,28 @@ void Driver::read_back(const RenderPlan& plan, Frame& frame) {
     if (plan.flip_rows && !invert) flip_in_place(out, row_bytes, plan.height);
   };
   if (plan.outputs & kOutColor8) {
-    frame.color8.resize(pixels * 4);
+    resize_large(frame.color8, pixels * 4);
     read(0, GL_RGBA, GL_UNSIGNED_BYTE, frame.color8.data(), w * 4);
   } else if (plan.outputs & kOutColorHalf) {
-    frame.color16.resize(pixels * 4);
+    resize_large(frame.color16, pixels * 4);
     read(0, GL_RGBA, GL_HALF_FLOAT, frame.color16.data(), w * 8);
   } else if (plan.outputs & kOutColor) {
-    frame.color.resize(pixels * 4);
+    resize_large(frame.color, pixels * 4);
     read(0, GL_RGBA, GL_FLOAT, frame.color.data(), w * 16);
   }
   if (plan.outputs & kOutZ) {
-    frame.z.resize(pixels);
+    resize_large(frame.z, pixels);
     read(1, GL_RED, GL_FLOAT, frame.z.data(), w * 4);
   }
   std::vector<float>* groups[5] = {nullptr, &frame.depth, &frame.normal, &frame.entry, &frame.exit};
   for (int i = 1; i < 5; ++i) {
     if (!(plan.outputs & (1u << i))) continue;
-    groups[i]->resize(pixels * 4);
+    resize_large(*groups[i], pixels * 4);
     read(i, GL_RGBA, GL_FLOAT, groups[i]->data(), w * 16);
   }
   if (invert) gl_.PixelStorei(kPackInvertMesa, GL_FALSE);
   if (plan.outputs & kOutIntervals) {  // targets 5 and 6 interleaved per pixel (8 floats)
-    frame.more.resize(pixels * 8);
+    resize_large(frame.more, pixels * 8);
     std::vector<float> rows(pixels * 4);
     for (int t = 0; t < 2; ++t) {
       gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + 5 + t);

@@ -53,9 +53,13 @@ class Driver {
 
  private:
   GLuint program_for(const RenderPlan& plan, DrawStats& stats);
+  // Sizes the targets; a new size drops every target texture (they are made again on use).
   void ensure_targets(int width, int height);
-  // Attaches the colour target the plan's outputs name (float, half or 8-bit) at location 0.
-  void attach_color_target(const RenderPlan& plan);
+  // Attaches, at each location the plan draws into, a texture of the format its outputs need
+  // (made on first use: a PNG draw allocates one 8-bit target, not seven float ones) and
+  // sets the draw buffers to exactly those locations.
+  void attach_targets(const RenderPlan& plan);
+  GLuint target_texture(int location, GLenum internal_format);
   // Reads the plan's outputs into `frame` (rows from the top for images).
   void read_back(const RenderPlan& plan, Frame& frame);
   void upload_segments(const RenderPlan& plan);
@@ -81,10 +85,10 @@ class Driver {
   GLuint vao_ = 0, fbo_ = 0;
   GLuint queries_[4] = {};  // two timestamp pairs: two tiles in flight
   static constexpr int kTargets = 7;
-  GLuint targets_[kTargets] = {};
-  GLuint depth_target_ = 0;  // 32-bit float depth: the ray parameter t (rasterized methods)
-  GLuint color8_target_ = 0, color16_target_ = 0;  // RGBA8 (PNG) and RGBA16F (EXR) colour, made when first asked for
-  GLuint attached_color_ = 0;  // the texture at GL_COLOR_ATTACHMENT0 now
+  /// Target textures at target_w_ x target_h_ by (location, internal format); location -1 is
+  /// the 32-bit float depth buffer (the ray parameter t of rasterized methods).
+  std::map<std::pair<int, GLenum>, GLuint> textures_;
+  GLuint attached_[kTargets + 1] = {};  // texture at each colour location now; [kTargets]: depth
   bool pack_invert_ = false;   // GL_MESA_pack_invert: glReadPixels can write rows top first
   GLuint segment_textures_[2] = {};
   int target_w_ = 0, target_h_ = 0;

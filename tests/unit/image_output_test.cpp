@@ -125,8 +125,12 @@ TEST(ImageOutput, ChannelSubsetsHoldExactlyThoseChannelsWithTheFullValues) {
       for (std::size_t i = 0; i < values.size(); ++i) differ += !same_bits(values[i], reference[i]);
       EXPECT_EQ(differ, 0) << name << " in " << json(subset).dump();
     }
-    if (part.count("Z")) EXPECT_EQ(spec.channelnames.at(spec.z_channel), "Z");
-    if (part.count("A")) EXPECT_EQ(spec.channelnames.at(spec.alpha_channel), "A");
+    if (part.count("Z")) {
+      EXPECT_EQ(spec.channelnames.at(spec.z_channel), "Z");
+    }
+    if (part.count("A")) {
+      EXPECT_EQ(spec.channelnames.at(spec.alpha_channel), "A");
+    }
   }
 }
 
