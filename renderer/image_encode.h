@@ -29,7 +29,7 @@ std::vector<std::string> exr_channel_names(unsigned channels);
 /// EXR with the `channels` asked for: R G B A as half floats (from frame.color16 or
 /// frame.color), the others 32-bit float (Z from frame.z or frame.depth; Z = +inf on a miss).
 std::vector<unsigned char> encode_exr(const Frame& frame, const ImageMetadata& meta, unsigned channels = kChAll,
-                                      ExrCompression compression = ExrCompression::Zip);
+                                      ExrCompression compression = ExrCompression::Zips);
 
 /// encode_png or encode_exr by `image.format`, with its channels and compression.
 std::vector<unsigned char> encode_image(const Frame& frame, const ImageOptions& image, const ImageMetadata& meta);

@@ -50,7 +50,7 @@ struct ImageOptions {
   int samples = 1;  // rays per pixel: 1, 4, 9, 16 (stratified n x n); alpha = coverage
   unsigned channels = kChAll;  // EXR: ImageChannel bits (PNG: always R G B A)
   PngCompression png_compression = PngCompression::Fast;
-  ExrCompression exr_compression = ExrCompression::Zip;
+  ExrCompression exr_compression = ExrCompression::Zips;
 };
 
 /// Numeric knobs of the methods (the paper's constants as defaults).

@@ -32,7 +32,7 @@ TEST(ImageOptions, Defaults) {
   const Scene s = parse_scene(scene_with_image(json::object()));
   EXPECT_EQ(s.image.channels, unsigned(kChAll));
   EXPECT_EQ(s.image.png_compression, PngCompression::Fast);
-  EXPECT_EQ(s.image.exr_compression, ExrCompression::Zip);
+  EXPECT_EQ(s.image.exr_compression, ExrCompression::Zips);
   EXPECT_EQ(image_outputs(s.image), unsigned(kOutColor8));
 }
 
