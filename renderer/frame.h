@@ -17,16 +17,28 @@ struct Frame {
   std::vector<float> more;    // 8 per pixel: out1, in2, out2, in3, out3, in4, out4, count
 };
 
+/// Creating a GL context, by step (ms): EGL display (client extensions, devices, the
+/// display handle), eglInitialize (loads the driver), eglCreateContext, the first
+/// make-current with the first GL call, then the driver's own set-up (entry points, objects).
+/// The steps an OSMesa context has no name for stay 0.
+struct ContextTimes {
+  double total_ms = 0.0;  // create_platform plus the driver's set-up
+  double display_ms = 0.0, initialize_ms = 0.0, create_ms = 0.0, make_current_ms = 0.0, driver_ms = 0.0;
+};
+
 /// How long each stage took, for --stats, headers and metrics.
 struct DrawStats {
-  double compile_ms = 0.0;   // 0 on a program-cache hit
+  double compile_ms = 0.0;   // 0 on an in-memory program-cache hit
+  double validate_ms = 0.0;  // glslang, beside the driver's compile (0: the persistent cache vouched)
   double render_ms = 0.0;    // wall time of the tiles (glFinish after each)
   double gpu_ms = 0.0;       // GL timestamps around the draws
   double readback_ms = 0.0;
   long long shaded_pixels = 0;  // pixels the fragment program ran for (the screen footprint)
-  bool cache_hit = false;
+  bool cache_hit = false;    // the program was in this context's memory cache
+  std::string program_source;  // "memory", "disk" (persistent cache: program binary) or "compiled"
   std::string renderer;      // GL_RENDERER
   std::string backend;       // egl-device, egl-surfaceless, osmesa
+  ContextTimes context;      // the first draw on a new context carries its creation; else zeros
 };
 
 }  // namespace tpps

@@ -97,7 +97,12 @@ nlohmann::json stats_json(const RenderOutput& o) {
           {"shaded_pixels", o.stats.shaded_pixels},
           {"encode_ms", o.encode_ms},         {"plan_ms", o.plan_ms},
           {"total_ms", o.total_ms},           {"cache_hit", o.stats.cache_hit},
-          {"renderer", o.stats.renderer},     {"backend", o.stats.backend}};
+          {"program_source", o.stats.program_source}, {"validate_ms", o.stats.validate_ms},
+          {"renderer", o.stats.renderer},     {"backend", o.stats.backend},
+          {"context_ms", o.stats.context.total_ms},
+          {"context", {{"display_ms", o.stats.context.display_ms}, {"initialize_ms", o.stats.context.initialize_ms},
+                       {"create_ms", o.stats.context.create_ms}, {"make_current_ms", o.stats.context.make_current_ms},
+                       {"driver_ms", o.stats.context.driver_ms}}}};
 }
 
 }  // namespace tpps

@@ -107,7 +107,7 @@ bool RenderDevice::rebuild(const gl::PlatformOptions& options, bool planned) {
   if (long long delay = faults().rebuild_delay_ms.load(); delay > 0)
     std::this_thread::sleep_for(std::chrono::milliseconds(delay));
   try {
-    driver_ = std::make_unique<gl::Driver>(gl::create_platform(options));
+    driver_ = std::make_unique<gl::Driver>(gl::create_platform(options), options.program_cache_dir);
   } catch (const std::exception& e) {
     std::lock_guard lock(failure_mutex_);
     last_failure_ = std::string("rebuilding the GL context failed: ") + e.what();
@@ -122,7 +122,7 @@ bool RenderDevice::rebuild(const gl::PlatformOptions& options, bool planned) {
 
 void RenderDevice::run(gl::PlatformOptions options, std::promise<void> ready) {
   try {
-    driver_ = std::make_unique<gl::Driver>(gl::create_platform(options));
+    driver_ = std::make_unique<gl::Driver>(gl::create_platform(options), options.program_cache_dir);
     renderer_ = driver_->renderer();
     version_ = driver_->version();
     backend_ = gl::to_string(driver_->platform().kind());

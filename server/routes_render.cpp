@@ -185,6 +185,7 @@ void render(Service& s, const httplib::Request& req, httplib::Response& res) {
   res.set_header("X-Backend", st.backend);
   res.set_header("X-Method", to_string(out->method));
   res.set_header("X-Program-Cache", st.cache_hit ? "hit" : "miss");
+  if (!st.program_source.empty()) res.set_header("X-Program-Source", st.program_source);  // memory, disk, compiled
   res.set_content(reinterpret_cast<const char*>(out->bytes.data()), out->bytes.size(), out->content_type.c_str());
 }
 

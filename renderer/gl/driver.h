@@ -12,6 +12,7 @@
 #include "renderer/frame.h"
 #include "renderer/gl/gl_api.h"
 #include "renderer/gl/platform.h"
+#include "renderer/gl/program_cache.h"
 #include "renderer/render_plan.h"
 
 namespace tpps::gl {
@@ -36,8 +37,9 @@ struct StopToken {
 
 class Driver {
  public:
-  /// Takes ownership of a current context (created on this thread).
-  explicit Driver(std::unique_ptr<Platform> platform);
+  /// Takes ownership of a current context (created on this thread). `program_cache_dir`:
+  /// the persistent program cache (program_cache.h); empty: programs are only kept in memory.
+  explicit Driver(std::unique_ptr<Platform> platform, const std::string& program_cache_dir = {});
   ~Driver();
   Driver(const Driver&) = delete;
   Driver& operator=(const Driver&) = delete;
@@ -53,6 +55,11 @@ class Driver {
 
  private:
   GLuint program_for(const RenderPlan& plan, DrawStats& stats);
+  // The persistent cache's program for `key`, or 0 (absent, bad, or refused by the driver).
+  // `validated`: the entry vouches for the sources (also when its binary was refused).
+  GLuint program_from_disk(const ProgramKey& key, bool& validated);
+  GLuint compile_program(const RenderPlan& plan, bool validated, DrawStats& stats);
+  void store_on_disk(const ProgramKey& key, GLuint program);
   void ensure_targets(int width, int height);
   void upload_segments(const RenderPlan& plan);
   void set_uniforms(GLuint program, const RenderPlan& plan);
@@ -65,7 +72,10 @@ class Driver {
 
   std::unique_ptr<Platform> platform_;
   GlApi gl_;
-  std::string renderer_, version_;
+  std::string renderer_, version_, vendor_;
+  std::optional<DiskProgramCache> disk_;  // absent: no persistent cache
+  GLint binary_formats_ = 0;              // GL_NUM_PROGRAM_BINARY_FORMATS
+  ContextTimes context_times_;            // reported by the first draw, then zeros
   /// Program cache by source hash, least recently used evicted first (an llvmpipe program
   /// costs ~5.7 MiB of RSS, so the count bound is a memory bound).
   struct CachedProgram {

@@ -41,7 +41,9 @@ class Platform;
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv) X(PFNGLCOLORMASKIPROC, ColorMaski)                \
   X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced) X(PFNGLFLUSHPROC, Flush)             \
   X(PFNGLUNIFORM1DVPROC, Uniform1dv) X(PFNGLUNIFORM2DVPROC, Uniform2dv)                      \
-  X(PFNGLUNIFORM3DVPROC, Uniform3dv) X(PFNGLUNIFORM4DVPROC, Uniform4dv)
+  X(PFNGLUNIFORM3DVPROC, Uniform3dv) X(PFNGLUNIFORM4DVPROC, Uniform4dv)                      \
+  X(PFNGLGETPROGRAMBINARYPROC, GetProgramBinary) X(PFNGLPROGRAMBINARYPROC, ProgramBinary)    \
+  X(PFNGLPROGRAMPARAMETERIPROC, ProgramParameteri)
 
 /// Function table for one context. Members are named like GL without the `gl` prefix.
 struct GlApi {

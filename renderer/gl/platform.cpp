@@ -8,12 +8,14 @@
 #endif
 
 #include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <utility>
 
 #include "renderer/error.h"
 #include "renderer/gl/platform_detail.h"
+#include "renderer/gl/program_cache.h"
 
 namespace tpps::gl {
 namespace {
@@ -87,6 +89,8 @@ PlatformOptions platform_options_from_env(PlatformOptions base) {
       base.egl_device = index;
     }
   }
+  if (base.program_cache_dir.empty()) base.program_cache_dir = program_cache_dir_from_env();
+  configure_mesa_shader_cache();
   return base;
 }
 
@@ -120,11 +124,15 @@ std::unique_ptr<Platform> create_platform(const PlatformOptions& options) {
       {BackendKind::OSMesa, [](int) { return detail::create_osmesa_platform(); }},
   };
 
+  const auto start = std::chrono::steady_clock::now();
   std::string tried;
   for (const Candidate& candidate : kAll) {
     if (options.kind != BackendKind::Auto && options.kind != candidate.kind) continue;
     try {
-      return candidate.make(options.egl_device);
+      std::unique_ptr<Platform> platform = candidate.make(options.egl_device);
+      platform->times.total_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      return platform;
     } catch (const detail::AttemptFailed& e) {
       tried += "\n  - " + to_string(candidate.kind) + ": " + e.what();
     }

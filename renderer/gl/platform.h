@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "renderer/frame.h"
+
 namespace tpps::gl {
 
 /// Which context-creation path to use. Auto tries EglDevice (hardware device first,
@@ -20,10 +22,15 @@ std::string to_string(BackendKind kind);
 struct PlatformOptions {
   BackendKind kind = BackendKind::Auto;
   int egl_device = -1;
+  /// The persistent program cache's directory (program_cache.h); empty: none.
+  std::string program_cache_dir{};  // ({} keeps {kind, device} initializers warning-free)
 };
 
 /// Options from the environment (TPPS_GL_BACKEND, TPPS_EGL_DEVICE) over `base`;
-/// an explicit non-Auto base.kind (a --backend flag) wins over the environment.
+/// an explicit non-Auto base.kind (a --backend flag) wins over the environment. An empty
+/// base.program_cache_dir becomes TPPS_CACHE_DIR / XDG_CACHE_HOME / HOME's (none with
+/// TPPS_NO_DISK_CACHE), and Mesa's shader cache is pointed beside it
+/// (configure_mesa_shader_cache; call this before the first context).
 PlatformOptions platform_options_from_env(PlatformOptions base);
 
 /// A live context. All calls must come from one thread: the thread that created it.
@@ -38,6 +45,9 @@ class Platform {
   /// Caveat: GLVND (EGL) and Mesa's glapi (OSMesa) hand out a no-op stub for *any*
   /// gl* name, so non-null does not prove support: check GL_VERSION / extensions.
   virtual void* get_proc_address(const char* name) const = 0;
+
+  /// How long creating this context took (filled by the backend and create_platform).
+  ContextTimes times;
 };
 
 /// Creates a context and makes it current on the calling thread. Throws

@@ -5,6 +5,7 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -46,6 +47,15 @@ std::string egl_error_name(EGLint code) {
       return std::string("EGL error ") + hex;
     }
   }
+}
+
+using Clock = std::chrono::steady_clock;
+/// Milliseconds since `start`, and restarts it (one step of ContextTimes).
+double lap(Clock::time_point& start) {
+  const Clock::time_point now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - start).count();
+  start = now;
+  return ms;
 }
 
 /// "<what> failed: EGL_BAD_MATCH"; reads (and clears) the thread's EGL error.
@@ -160,9 +170,12 @@ class EglPlatform final : public Platform {
   }
 
   /// Initializes the display, creates the 4.5 core context and makes it current.
-  void open(EGLDisplay display, const std::string& label) {
+  /// `started`: when finding the display began (ContextTimes::display_ms).
+  void open(EGLDisplay display, const std::string& label, Clock::time_point started) {
     if (display == EGL_NO_DISPLAY) throw egl_failure("eglGetPlatformDisplayEXT");
+    times.display_ms = lap(started);
     const auto [major, minor] = acquire_display(display);
+    times.initialize_ms = lap(started);
     display_ = display;
     const char* exts = eglQueryString(display_, EGL_EXTENSIONS);
     if (major == 1 && minor < 5 && !has_extension(exts, "EGL_KHR_create_context")) {
@@ -193,10 +206,12 @@ class EglPlatform final : public Platform {
                               EGL_NONE};
     context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, attribs);
     if (context_ == EGL_NO_CONTEXT) throw egl_failure("eglCreateContext(OpenGL 4.5 core)");
+    times.create_ms = lap(started);
     if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) != EGL_TRUE) {
       throw egl_failure("eglMakeCurrent(EGL_NO_SURFACE)");
     }
     const GlStrings gl = check_gl_context(*this);
+    times.make_current_ms = lap(started);
     const char* vendor = eglQueryString(display_, EGL_VENDOR);
     description_ = label + ", EGL " + std::to_string(major) + "." + std::to_string(minor) +
                    (vendor != nullptr ? std::string(" ") + vendor : std::string()) +
@@ -296,6 +311,7 @@ std::vector<std::string> describe_egl_devices() {
 }
 
 std::unique_ptr<Platform> create_egl_device_platform(int requested_index) {
+  Clock::time_point started = Clock::now();
   const EglClientExtensions& ext = client_extensions();
   if (!ext.platform_device) throw AttemptFailed("EGL lacks EGL_EXT_platform_device");
   const std::vector<DeviceInfo> devices = query_devices();
@@ -333,7 +349,7 @@ std::unique_ptr<Platform> create_egl_device_platform(int requested_index) {
     auto platform = std::make_unique<EglPlatform>(BackendKind::EglDevice);
     try {
       platform->open(ext.get_platform_display(EGL_PLATFORM_DEVICE_EXT, device.handle, nullptr),
-                     label);
+                     label, started);
       return platform;
     } catch (const AttemptFailed& e) {
       failures += (failures.empty() ? "" : "; ") + label + ": " + e.what();
@@ -343,12 +359,13 @@ std::unique_ptr<Platform> create_egl_device_platform(int requested_index) {
 }
 
 std::unique_ptr<Platform> create_egl_surfaceless_platform() {
+  const Clock::time_point started = Clock::now();
   const EglClientExtensions& ext = client_extensions();
   if (!ext.platform_surfaceless) throw AttemptFailed("EGL lacks EGL_MESA_platform_surfaceless");
   auto platform = std::make_unique<EglPlatform>(BackendKind::EglSurfaceless);
   platform->open(
       ext.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
-      "EGL surfaceless (EGL_MESA_platform_surfaceless)");
+      "EGL surfaceless (EGL_MESA_platform_surfaceless)", started);
   return platform;
 }
 
