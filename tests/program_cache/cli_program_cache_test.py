@@ -113,9 +113,12 @@ def test_curved():
 
 def test_disabled():
     a, b = os.path.join(WORK, "a.png"), os.path.join(WORK, "b.png")
+    xdg = os.path.join(WORK, "xdg")  # where Mesa's cache would go by default
     for out in (a, b):
-        expect_compiled(render(TETRAHEDRON, out, TPPS_CACHE_DIR=CACHE, TPPS_NO_DISK_CACHE="1"), "disabled")
-    check(not os.path.exists(CACHE), "TPPS_NO_DISK_CACHE writes nothing (not even Mesa's cache)")
+        expect_compiled(render(TETRAHEDRON, out, TPPS_CACHE_DIR=CACHE, TPPS_NO_DISK_CACHE="1",
+                               XDG_CACHE_HOME=xdg), "disabled")
+    check(not os.path.exists(CACHE), "TPPS_NO_DISK_CACHE: no program cache")
+    check(not os.path.exists(xdg), "TPPS_NO_DISK_CACHE: no Mesa shader cache either")
     check(same_file(a, b), "same PNG bytes")
 
 
