@@ -8,11 +8,12 @@
 // Why our own cache on top of Mesa's: Mesa 22.3's shader cache (on by default) already skips
 // its GLSL compile and link (~110 ms -> ~1 ms) and llvmpipe's LLVM code generation on a
 // repeat, but the larger cost of a cold compile here is glslang's first parse (validation:
-// 150-200 ms on this 2-core machine, 20-70 ms unloaded), which no driver cache knows about.
-// An entry says "this source was validated" and, where the driver offers a program binary
-// format (llvmpipe: one, GL_PROGRAM_BINARY_FORMAT_MESA, only while Mesa's disk cache is on;
-// NVIDIA: always), holds the binary as well, which is what a GPU driver without its own
-// cache needs. README "Program cache" has the measurements.
+// 20-70 ms on a quiet 2-core machine, 300-600 ms on a loaded one), which no driver cache
+// knows about. An entry says "these sources were validated" and, where the driver offers a
+// program binary format (llvmpipe: one, GL_PROGRAM_BINARY_FORMAT_MESA, only while Mesa's
+// disk cache is on; GPU drivers generally), holds the binary as well: loading it took
+// 3.5 ms against 36-46 ms for a source compile that hit Mesa's cache. README "Program
+// cache" has the measurements.
 #include <array>
 #include <cstddef>
 #include <cstdint>
