@@ -145,7 +145,12 @@ nlohmann::json stats_json(const RenderOutput& o) {
           {"encode_ms", o.encode_ms},         {"plan_ms", o.plan_ms},
           {"other_ms", std::max(0.0, o.total_ms - parts)},
           {"total_ms", o.total_ms},           {"cache_hit", st.cache_hit},
-          {"renderer", st.renderer},          {"backend", st.backend}};
+          {"program_source", st.program_source}, {"validate_ms", st.validate_ms},
+          {"renderer", st.renderer},          {"backend", st.backend},
+          {"context_ms", st.context.total_ms},
+          {"context", {{"display_ms", st.context.display_ms}, {"initialize_ms", st.context.initialize_ms},
+                       {"create_ms", st.context.create_ms}, {"make_current_ms", st.context.make_current_ms},
+                       {"driver_ms", st.context.driver_ms}}}};
 }
 
 }  // namespace tpps

@@ -12,6 +12,7 @@
 #include "renderer/frame.h"
 #include "renderer/gl/gl_api.h"
 #include "renderer/gl/platform.h"
+#include "renderer/gl/program_cache.h"
 #include "renderer/render_plan.h"
 #include "renderer/stop_token.h"
 
@@ -21,8 +22,9 @@ namespace tpps::gl {
 
 class Driver {
  public:
-  /// Takes ownership of a current context (created on this thread).
-  explicit Driver(std::unique_ptr<Platform> platform);
+  /// Takes ownership of a current context (created on this thread). `program_cache_dir`:
+  /// the persistent program cache (program_cache.h); empty: programs are only kept in memory.
+  explicit Driver(std::unique_ptr<Platform> platform, const std::string& program_cache_dir = {});
   ~Driver();
   Driver(const Driver&) = delete;
   Driver& operator=(const Driver&) = delete;
@@ -38,6 +40,11 @@ class Driver {
 
  private:
   GLuint program_for(const RenderPlan& plan, DrawStats& stats);
+  // The persistent cache's program for `key`, or 0 (absent, bad, or refused by the driver).
+  // `validated`: the entry vouches for the sources (also when its binary was refused).
+  GLuint program_from_disk(const ProgramKey& key, bool& validated);
+  GLuint compile_program(const RenderPlan& plan, bool validated, DrawStats& stats);
+  void store_on_disk(const ProgramKey& key, GLuint program);
   // Sizes the targets; a new size drops every target texture (they are made again on use).
   void ensure_targets(int width, int height);
   // Attaches, at each location the plan draws into, a texture of the format its outputs need
@@ -58,7 +65,10 @@ class Driver {
 
   std::unique_ptr<Platform> platform_;
   GlApi gl_;
-  std::string renderer_, version_;
+  std::string renderer_, version_, vendor_;
+  std::optional<DiskProgramCache> disk_;  // absent: no persistent cache
+  GLint binary_formats_ = 0;              // GL_NUM_PROGRAM_BINARY_FORMATS
+  ContextTimes context_times_;            // reported by the first draw, then zeros
   /// Program cache by source hash, least recently used evicted first (an llvmpipe program
   /// costs ~5.7 MiB of RSS, so the count bound is a memory bound).
   struct CachedProgram {
