@@ -196,7 +196,10 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
   set_program(plan, scene.solids, method, prog, stop);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
-  plan.tile_size = tile_size_for(method) / variant.samples_per_axis;
+  // Every solid adds its faces to each pixel's work: a tile of many solids is cut smaller,
+  // so no single tile (which cannot be interrupted) holds the render thread for long.
+  plan.tile_size = std::max<int>(4, tile_size_for(method) / variant.samples_per_axis /
+                                        static_cast<int>(std::max<std::size_t>(1, scene.solids.size())));
   plan.outputs = outputs;
   plan.flip_rows = true;
   if (!prog.hit_shapes.empty() && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);

@@ -432,7 +432,7 @@ std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) 
   if (plan.footprint) clear_to_miss(plan);
   gl_.Enable(GL_SCISSOR_TEST);
   std::uint64_t gpu_ns = 0;
-  const int tile = std::max(16, plan.tile_size);
+  const int tile = std::max(4, plan.tile_size);
   int issued = 0;
   for (int y = area.y; y < area.y + area.height; y += tile) {
     for (int x = area.x; x < area.x + area.width; x += tile) {
