@@ -20,10 +20,12 @@ def main():
         if flag not in help_text:
             fail(f"`tpps serve --help` does not list {flag}")
 
-    proc, port = start_serve(tpps, ["--queue", "4"])
+    # A render long enough to catch in flight: the paper's method (auto would pick planes, a
+    # few ms) at the largest default size, with no program from the persistent cache.
+    proc, port = start_serve(tpps, ["--queue", "4"], env={"TPPS_NO_DISK_CACHE": "1"})
     scene = {"solids": [{"preset": "tetrahedron",
                          "points": {"A": [0, 0, 0], "B": [3, 5, 0], "C": [8, 3, 0], "D": [4, 2, 7]}}],
-             "image": {"width": 1024, "height": 1024}}
+             "image": {"width": 2048, "height": 2048}, "method": "newton-fd"}
     result = {}
 
     def slow_render():
