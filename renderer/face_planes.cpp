@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -19,18 +20,46 @@ std::string face_label(int face) {
   return names[face];
 }
 
-// The (kGrid+1)^2 parameter points of face `face`, i outermost.
+// The (kGrid+1)^2 parameter points of face `face`, i outermost, then kGrid^2 points between
+// them at the golden-ratio fraction (no periodic term vanishes on both sets).
 void append_face_grid(int face, std::vector<glm::dvec3>& out) {
   const double c = face & 1;
+  auto add = [&](double x, double y) {
+    out.push_back(face < 2 ? glm::dvec3(c, x, y) : face < 4 ? glm::dvec3(x, c, y) : glm::dvec3(x, y, c));
+  };
   for (int i = 0; i <= kGrid; ++i)
-    for (int j = 0; j <= kGrid; ++j) {
-      const double x = double(i) / kGrid, y = double(j) / kGrid;
-      out.push_back(face < 2 ? glm::dvec3(c, x, y) : face < 4 ? glm::dvec3(x, c, y) : glm::dvec3(x, y, c));
-    }
+    for (int j = 0; j <= kGrid; ++j) add(double(i) / kGrid, double(j) / kGrid);
+  constexpr double g = 0.3819660112501051;
+  for (int i = 0; i < kGrid; ++i)
+    for (int j = 0; j < kGrid; ++j) add((i + g) / kGrid, (j + g) / kGrid);
 }
 }  // namespace
 
 namespace {
+// Empty when the half-spaces of `planes` bound exactly the hull of the solid's corner images
+// M({0,1}³) — every vertex of their intersection (within a box well beyond the bounds) is such
+// a corner — else why not. Faces can lie on planes that leave the solid open (M = (4u(1−u), v,
+// w) puts u=0 and u=1 on x = 0, and nothing bounds x ≤ 1): clipping against them is wrong.
+std::string planes_bound_reason(const Solid& solid, const std::vector<FacePlane>& planes, const Bounds& bounds,
+                                double size, const gl::StopToken& stop) {
+  std::vector<glm::dvec3> cube;
+  for (int i = 0; i < 8; ++i) cube.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  const std::vector<glm::dvec3> corners = SolidSampler(solid).points(cube, stop);
+  const glm::dvec3 grow(std::max(size, 1e-300));
+  const std::vector<glm::dvec3> vertices = polytope_corners(planes, {bounds.lo - grow, bounds.hi + grow});
+  if (vertices.empty()) return "the face planes enclose nothing";
+  const double tol = 1e-6 * size;
+  for (const glm::dvec3& v : vertices) {
+    const bool at_corner = std::any_of(corners.begin(), corners.end(), [&](const glm::dvec3& c) {
+      return glm::length(v - c) <= tol;
+    });
+    if (!at_corner)
+      return "the face planes do not bound the solid (they meet at (" + std::to_string(v.x) + ", " +
+             std::to_string(v.y) + ", " + std::to_string(v.z) + "), which is no corner of it)";
+  }
+  return "";
+}
+
 FaceAnalysis analyze(const Solid& solid, const gl::StopToken& stop) {
   FaceAnalysis a;
   std::vector<glm::dvec3> uvw;
@@ -93,6 +122,7 @@ FaceAnalysis analyze(const Solid& solid, const gl::StopToken& stop) {
           }
   }
   if (a.reason.empty() && a.planes.size() < 4) a.reason = "fewer than 4 planar faces";
+  if (a.reason.empty()) a.reason = planes_bound_reason(solid, a.planes, b, size, stop);
   a.convex_faceted = a.reason.empty();
   if (!a.convex_faceted) a.planes.clear();
   return a;

@@ -11,7 +11,7 @@ const std::vector<MethodInfo>& methods() {
       {Method::Auto, "auto", "", {}, true, "picks the best available method for the scene", false},
       {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", {}, true,
        "the paper's method: six face systems, Newton with a finite-difference Jacobian", false},
-      {Method::Newton, "newton", "method_newton.glsl", {"solve_face.glsl"}, true,
+      {Method::Newton, "newton", "method_newton.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
        "Newton with the analytic Jacobian and watertight face borders", false},
       {Method::Planes, "planes", "method_planes.glsl", {}, true,
        "closed-form clipping against face planes (convex faceted solids)", false},
@@ -44,6 +44,11 @@ Method resolve_method(Method requested, const std::vector<Solid>& solids, const 
   for (const Solid& s : solids)
     if (!analyze_faces(s, stop).convex_faceted) return Method::Newton;
   return Method::Planes;
+}
+
+Method resolve_intersect_method(Method requested, const Solid& solid, const gl::StopToken& stop) {
+  if (requested != Method::Auto) return requested;
+  return analyze_faces(solid, stop).convex_faceted ? Method::Planes : Method::March;
 }
 
 }  // namespace tpps

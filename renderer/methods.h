@@ -34,6 +34,11 @@ std::string to_string(Method method);
 struct Solid;
 Method resolve_method(Method requested, const std::vector<Solid>& solids, const gl::StopToken& stop = {});
 
+/// The same for `tpps intersect` / POST /v1/intersect, where every interval counts: auto picks
+/// `planes` for a certified convex faceted solid and `march` (all intervals) otherwise —
+/// `newton`'s convex semantics would join the two chords of a non-convex solid into one.
+Method resolve_intersect_method(Method requested, const Solid& solid, const gl::StopToken& stop = {});
+
 /// "newton-fd, exact, ..." — the available names, for messages.
 std::string available_method_names();
 

@@ -96,7 +96,7 @@ RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::St
 
 std::vector<SegmentHit> intersect_hits(RenderDevice& device, const IntersectRequest& request,
                                        const gl::StopToken& stop, std::string* renderer) {
-  const Method method = resolve_method(request.method, {request.solid}, stop);
+  const Method method = resolve_intersect_method(request.method, request.solid, stop);
   if (method_info(method).shader_file.empty()) {
     if (renderer) *renderer = "cpu";
     return exact_intersect(request.solid, request.segments);
@@ -131,7 +131,7 @@ nlohmann::json intersect_segments(RenderDevice& device, const IntersectRequest& 
   std::vector<SegmentHit> hits = intersect_hits(device, request, stop, &renderer);
   nlohmann::json results = nlohmann::json::array();
   for (const SegmentHit& h : hits) results.push_back(hit_json(h));
-  return {{"method", to_string(resolve_method(request.method, {request.solid}))},
+  return {{"method", to_string(resolve_intersect_method(request.method, request.solid))},
           {"renderer", renderer},
           {"results", std::move(results)}};
 }

@@ -8,6 +8,7 @@
 #include "renderer/error.h"
 #include "renderer/face_planes.h"
 #include "renderer/shader_codegen.h"
+#include "renderer/screen_footprint.h"
 #include "renderer/solid_checks.h"
 
 namespace tpps {
@@ -51,11 +52,17 @@ void append(std::vector<float>& out, const glm::dvec3& v) {
 }
 
 // What the program of `method` needs, and the uniforms that go with it. Coordinates are
-// shifted by `origin` (in double, before rounding to float) so float32 keeps its digits for
-// scenes far from (0,0,0); newton-fd keeps the world origin, as in the paper.
+// shifted by `origin` and divided by `scale` (in double, before rounding to float): the
+// program sees the scene's bounds centred and about one unit in size, so float32 keeps its
+// digits and its range for scenes far from (0,0,0) and for solids of any size (t, u v w and
+// normals do not change under this similarity; Z is scaled back by u_length_unit).
+// newton-fd keeps world coordinates, as in the paper.
 struct Program {
   ShaderFeatures features;
   glm::dvec3 origin{0.0};
+  double scale = 1.0;
+  /// A world point in the program's coordinates.
+  glm::dvec3 local(const glm::dvec3& x) const { return (x - origin) / scale; }
   /// Per solid, the corners of a convex set holding all it can hit (screen footprint).
   std::vector<std::vector<glm::dvec3>> hit_shapes;
   std::vector<UniformValue> uniforms;
@@ -79,7 +86,12 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
     lo = glm::min(lo, bounds.back().lo);
     hi = glm::max(hi, bounds.back().hi);
   }
-  if (!fd) prog.origin = 0.5 * (lo + hi);
+  if (!fd) {
+    prog.origin = 0.5 * (lo + hi);
+    const glm::dvec3 extent = hi - lo;
+    const double size = std::max({extent.x, extent.y, extent.z});
+    if (std::isfinite(size) && size > 0.0) prog.scale = size;
+  }
   std::vector<FaceAnalysis> faces;
   if (method == Method::Planes || method == Method::Newton || method == Method::March)
     for (const Solid& s : solids) faces.push_back(analyze_faces(s, stop));
@@ -104,7 +116,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
                         "planes needs a convex faceted solid: " + faces[i].reason, "not_renderable");
       f.plane_counts.push_back(faces[i].planes.size());
       for (const FacePlane& p : faces[i].planes) {
-        planes.insert(planes.end(), {p.normal.x, p.normal.y, p.normal.z, p.offset - glm::dot(p.normal, prog.origin)});
+        planes.insert(planes.end(), {p.normal.x, p.normal.y, p.normal.z, (p.offset - glm::dot(p.normal, prog.origin)) / prog.scale});
         plane_faces.push_back(p.face);
       }
     }
@@ -120,10 +132,10 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
       prog.hit_shapes.push_back(f.planes ? polytope_corners(faces[i].planes, bounds[i]) : bounds[i].corners());
   std::vector<float> points, colors, blo, bhi;
   for (std::size_t i = 0; i < solids.size(); ++i) {
-    for (const glm::dvec3& p : solids[i].points) append(points, p - prog.origin);
+    for (const glm::dvec3& p : solids[i].points) append(points, prog.local(p));
     append(colors, solids[i].color);
-    append(blo, bounds[i].lo - prog.origin);
-    append(bhi, bounds[i].hi - prog.origin);
+    append(blo, prog.local(bounds[i].lo));
+    append(bhi, prog.local(bounds[i].hi));
   }
   prog.uniforms.push_back(floats("u_points", 3, std::move(points)));
   prog.uniforms.push_back(floats("u_colors", 3, std::move(colors)));
@@ -135,8 +147,8 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
     std::vector<float> flo, fhi;
     for (const Solid& s : solids)
       for (const Bounds& b : all_face_bounds(s, stop)) {
-        append(flo, b.lo - prog.origin);
-        append(fhi, b.hi - prog.origin);
+        append(flo, prog.local(b.lo));
+        append(fhi, prog.local(b.hi));
       }
     prog.uniforms.push_back(floats("u_face_lo", 3, std::move(flo)));
     prog.uniforms.push_back(floats("u_face_hi", 3, std::move(fhi)));
@@ -185,6 +197,11 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
   gl::throw_if_stopped(stop);
   ShaderFeatures variant;
   variant.orthographic = cam.projection == Projection::Orthographic;
+  variant.ends_may_be_inside = false;
+  for (const Solid& s : scene.solids) {
+    const Bounds b = sampled_bounds(s, stop);
+    variant.ends_may_be_inside = variant.ends_may_be_inside || segment_ends_may_lie_in(cam, b.lo, b.hi);
+  }
   variant.samples_per_axis = static_cast<int>(std::lround(std::sqrt(double(scene.image.samples))));
   variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
   variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit | kOutZ)) != 0;
@@ -205,12 +222,16 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
   if (!prog.hit_shapes.empty() && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);
   auto& u = plan.uniforms;
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
-  u.push_back(floats("u_eye", 3, vec3f(cam.eye - prog.origin)));
+  u.push_back(floats("u_eye", 3, vec3f(prog.local(cam.eye))));
   u.push_back(floats("u_forward", 3, vec3f(cam.forward)));
   u.push_back(floats("u_right", 3, vec3f(cam.right)));
   u.push_back(floats("u_up", 3, vec3f(cam.up)));
-  u.push_back(floats("u_extent", 2, {static_cast<float>(cam.extent_x), static_cast<float>(cam.extent_y)}));
-  u.push_back(floats("u_far", 1, {static_cast<float>(cam.far)}));
+  // Perspective extents are slopes (at distance 1); orthographic ones are lengths.
+  const double extent_unit = variant.orthographic ? prog.scale : 1.0;
+  u.push_back(floats("u_extent", 2, {static_cast<float>(cam.extent_x / extent_unit),
+                                     static_cast<float>(cam.extent_y / extent_unit)}));
+  u.push_back(floats("u_far", 1, {static_cast<float>(cam.far / prog.scale)}));
+  u.push_back(floats("u_length_unit", 1, {static_cast<float>(prog.scale)}));
   const glm::dvec4& bg = scene.image.background;
   u.push_back(floats("u_background", 4, {float(bg.r), float(bg.g), float(bg.b), float(bg.a)}));
   // Default light: from the upper left, behind the eye.
@@ -229,7 +250,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
 RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& stop) {
   RenderPlan plan;
   const std::vector<Solid> solids{request.solid};
-  const Method method = resolve_method(request.method, solids, stop);
+  const Method method = resolve_intersect_method(request.method, request.solid, stop);
   if (method_info(method).rasterized)
     throw UserError("method", to_string(method) + " rasterizes camera images and cannot trace given segments",
                     "not_renderable");
@@ -246,7 +267,7 @@ RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& 
   plan.segment_p.assign(static_cast<std::size_t>(plan.width) * plan.height * 4, 0.0f);
   plan.segment_q = plan.segment_p;
   for (int i = 0; i < n; ++i) {
-    auto p = vec3f(request.segments[i].p - prog.origin), q = vec3f(request.segments[i].q - prog.origin);
+    auto p = vec3f(prog.local(request.segments[i].p)), q = vec3f(prog.local(request.segments[i].q));
     std::copy(p.begin(), p.end(), plan.segment_p.begin() + 4 * i);
     std::copy(q.begin(), q.end(), plan.segment_q.begin() + 4 * i);
   }

@@ -132,4 +132,42 @@ std::optional<ScreenFootprint> screen_footprint(const ResolvedCamera& cam,
   return fp;
 }
 
+namespace {
+// Nearest and farthest distance from `x` to the box [lo, hi].
+double box_distance_min(const glm::dvec3& x, const glm::dvec3& lo, const glm::dvec3& hi) {
+  return glm::length(glm::max(glm::max(lo - x, x - hi), glm::dvec3(0.0)));
+}
+double box_distance_max(const glm::dvec3& x, const glm::dvec3& lo, const glm::dvec3& hi) {
+  return glm::length(glm::max(glm::abs(x - lo), glm::abs(x - hi)));
+}
+bool boxes_overlap(const glm::dvec3& alo, const glm::dvec3& ahi, const glm::dvec3& blo, const glm::dvec3& bhi) {
+  return glm::all(glm::lessThanEqual(alo, bhi)) && glm::all(glm::lessThanEqual(blo, ahi));
+}
+}  // namespace
+
+bool segment_ends_may_lie_in(const ResolvedCamera& camera, const glm::dvec3& lo, const glm::dvec3& hi) {
+  // A margin for float32 ray generation on the GPU (relative to the sizes in play).
+  const double scale = std::max({glm::length(camera.eye), glm::length(hi - lo), glm::length(lo), camera.far});
+  const glm::dvec3 margin(1e-5 * scale);
+  const glm::dvec3 blo = lo - margin, bhi = hi + margin;
+  if (camera.projection == Projection::Perspective) {
+    // P is the eye; Q lies at distance `far` from it.
+    if (boxes_overlap(camera.eye, camera.eye, blo, bhi)) return true;
+    const double slack = 1e-5 * scale;
+    return box_distance_min(camera.eye, blo, bhi) <= camera.far + slack &&
+           camera.far - slack <= box_distance_max(camera.eye, blo, bhi);
+  }
+  // Orthographic: P on the image-plane rectangle, Q = P + far · forward.
+  glm::dvec3 plo(INFINITY), phi(-INFINITY);
+  for (int i = 0; i < 4; ++i) {
+    const glm::dvec3 p = camera.eye + (i & 1 ? 1.0 : -1.0) * camera.extent_x * camera.right +
+                         (i & 2 ? 1.0 : -1.0) * camera.extent_y * camera.up;
+    plo = glm::min(plo, p);
+    phi = glm::max(phi, p);
+  }
+  const glm::dvec3 shift = camera.far * camera.forward;
+  return boxes_overlap(plo, phi, blo, bhi) || boxes_overlap(plo + shift, phi + shift, blo, bhi);
+}
+
 }  // namespace tpps
+

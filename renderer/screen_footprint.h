@@ -38,4 +38,9 @@ struct ScreenFootprint {
 std::optional<ScreenFootprint> screen_footprint(const ResolvedCamera& camera,
                                                 const std::vector<std::vector<glm::dvec3>>& shapes);
 
+/// Whether an end of some pixel segment of `camera` (the eye or image-plane point P, or the
+/// far end Q) can lie inside the box [lo, hi] (conservative: true when unsure). When false for
+/// every solid, no segment starts or ends inside one and the programs skip their inside tests.
+bool segment_ends_may_lie_in(const ResolvedCamera& camera, const glm::dvec3& lo, const glm::dvec3& hi);
+
 }  // namespace tpps

@@ -67,6 +67,7 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   out += "// Program variant (what this draw needs; not numbers, so camera and points stay uniforms).\n";
   out += "const bool SEGMENT_MODE = " + flag(features.segment_mode) + ";\n";
   out += "const bool ORTHOGRAPHIC = " + flag(features.orthographic) + ";\n";
+  out += "const bool ENDS_MAY_BE_INSIDE = " + flag(features.ends_may_be_inside) + ";\n";
   out += "const int SAMPLES_PER_AXIS = " + std::to_string(features.samples_per_axis) + ";\n";
   out += "const bool WANT_NORMAL = " + flag(features.want_normal) + ";\n";
   out += "const bool WANT_PARAMS = " + flag(features.want_params) + ";\n";

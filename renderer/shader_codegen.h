@@ -17,6 +17,9 @@ struct ShaderFeatures {
   // pays for every instruction of a program, taken or not).
   bool segment_mode = false;  // segments from textures (intersect) instead of camera rays
   bool orthographic = false;
+  // An end of some segment (the eye, a far end, an intersect segment) may lie inside a
+  // solid's bounds: the methods then run their inside tests at segment ends (ENDS_MAY_BE_INSIDE).
+  bool ends_may_be_inside = true;
   int samples_per_axis = 1;   // n for n x n samples per pixel
   bool want_normal = true;    // shade with the method's normal
   bool want_params = true;    // (u, v, w) at entry/exit

@@ -51,6 +51,18 @@ std::vector<glm::dvec3> cube_grid(int n) {
   return out;
 }
 
+// cube_grid(n) and, between its points, the n^3 points ((a + g)/n, (b + g)/n, (c + g)/n) with g
+// the golden-ratio fraction 0.381966…: no dyadic or rational period (sin(8πu), u(1 − u)·…)
+// vanishes on both sets, so features that the regular grid aliases away show up.
+std::vector<glm::dvec3> cube_grid_staggered(int n) {
+  std::vector<glm::dvec3> out = cube_grid(n);
+  constexpr double g = 0.3819660112501051;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      for (int c = 0; c < n; ++c) out.emplace_back((a + g) / n, (b + g) / n, (c + g) / n);
+  return out;
+}
+
 Bounds box_of(const std::vector<glm::dvec3>& points, std::size_t begin, std::size_t end) {
   Bounds b{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
   for (std::size_t i = begin; i < end; ++i) {
@@ -133,7 +145,7 @@ void check_scene_cost(const std::vector<Solid>& solids, const std::string& path)
 
 void check_weights_sum_to_one(const Solid& solid, const std::string& path, const gl::StopToken& stop) {
   check_weights_cost(solid, path);
-  const std::vector<glm::dvec3> uvw = cube_grid(kGrid);
+  const std::vector<glm::dvec3> uvw = cube_grid_staggered(kGrid);
   const std::vector<double> f = SolidSampler(solid).weights(uvw, stop);
   for (std::size_t i = 0; i < uvw.size(); ++i) {
     double sum = 0.0, magnitude = 0.0;
@@ -190,7 +202,7 @@ Bounds sampled_bounds(const Solid& solid, const gl::StopToken& stop) {
   static detail::SolidMemo<Bounds> memo;
   std::string key = detail::solid_key(solid);
   if (std::optional<Bounds> b = memo.find(key)) return *b;
-  const std::vector<glm::dvec3> m = SolidSampler(solid).points(cube_grid(16), stop);
+  const std::vector<glm::dvec3> m = SolidSampler(solid).points(cube_grid_staggered(16), stop);
   const Bounds b = grown_solid_bounds(box_of(m, 0, m.size()));
   memo.put(std::move(key), b);
   return b;

@@ -67,7 +67,7 @@ void main() {
   vec3 rgb = (shaded_sum / float(n * n) + (1.0 - coverage) * u_background.a * u_background.rgb) / alpha;
   out_color = color_output(vec4(rgb, alpha));
   if (WRITE_DATA) {
-    out_depth = vec4(first.t_in * first_length, first.t_in, first.t_out, float(first_solid));
+    out_depth = vec4(first.t_in * first_length * u_length_unit, first.t_in, first.t_out, float(first_solid));
     out_normal = vec4(first_normal, float(iterations));
     out_entry = vec4(first.uvw_in, float(first.face_in));
     out_exit = vec4(first.uvw_out, float(first.face_out));

@@ -2,25 +2,22 @@
 // right: the analytic Jacobian (symbolic derivatives of the weights, generated as
 // solid_eval), convergence on the step and the residual, a watertight acceptance band at
 // face borders, seeds inside the solid's bounds span (several for curved solids), the
-// normal from dM/dx × dM/dy at the hit instead of three extra solves, and segments that
-// start or end inside the solid (from the crossing direction of the first and last
-// roots). Convex semantics: entry = first root, exit = last root
-// (method "march" reports every interval of a non-convex solid).
+// normal from dM/dx × dM/dy at the hit instead of three extra solves. Convex semantics:
+// entry = first root, exit = last root (method "march" reports every interval of a
+// non-convex solid). Segments that start or end inside the solid are decided by a point
+// inversion (solve_inside.glsl) at their ends — only in programs where some segment end can
+// lie inside a solid's bounds (ENDS_MAY_BE_INSIDE; llvmpipe pays for a branch on every pixel).
 
 Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   Hit h = no_hit();
   vec3 D = Q - P;
   bool curved = SOLID_CURVED[solid];
   int nseeds = curved ? 5 : 1;
-  int dir_lo = 2, dir_hi = -2;  // range of the crossing directions over all roots
   for (int face = 0; face < 6; ++face) {
     if (!face_may_hit(solid, face, P, D)) continue;
     for (int k = 0; k < nseeds; ++k) {
       vec3 r, n, inward;
       if (!face_root(solid, face, k, P, D, span, curved, r, n, inward, h.iterations)) continue;
-      int dir = crossing_direction(n, inward, D);
-      dir_lo = min(dir_lo, dir);
-      dir_hi = max(dir_hi, dir);
       if (dot(n, D) > 0.0) n = -n;  // against the ray at the entry
       h.hit = true;
       if (r.z < h.t_in) {
@@ -36,24 +33,36 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       }
     }
   }
-  if (!h.hit) return h;
-  // One distinct crossing: the segment starts inside (every face there says it leaves) or
-  // ends inside (every face says it enters); mixed or undecided directions mean a touch.
-  // With two or more crossings (entry and exit) the directions are not needed.
-  // One distinct crossing: the segment starts inside (every face there says it leaves) or
-  // ends inside (every face says it enters); mixed or undecided directions mean a touch.
-  // With two or more crossings (entry and exit) the directions are not needed. (A point
-  // inversion would settle the rare vertex cases too, but llvmpipe runs a loop body at least
-  // once per pixel: it cost half the speed.)
-  if (h.t_out - h.t_in <= 1e-6) {
-    if (dir_hi < 0) {
+  if (!ENDS_MAY_BE_INSIDE) return h;  // one crossing alone is then a touch: both ends lie outside
+  vec3 Dn = normalize(D);
+  if (!h.hit) {  // no crossing: wholly outside, or wholly inside (both ends inside the bounds)
+    vec3 p = vec3(0.5);
+    if (span.x <= 0.0 && span.y >= 1.0 && inside_at(solid, P, D, 0.5, p, h.iterations)) {
+      h.hit = true;
       h.t_in = 0.0;
-      h.face_in = -1;
-      h.normal = -normalize(D);
-    } else if (dir_lo > 0) {
       h.t_out = 1.0;
-      h.face_out = -1;
+      h.uvw_in = p;
+      h.uvw_out = p;
+      h.normal = -Dn;
     }
+    return h;
+  }
+  if (h.t_out - h.t_in > 1e-6) return h;  // entry and exit
+  // One distinct crossing: the piece before it is inside (the segment starts inside), or the
+  // piece after it is (it ends inside), or neither (a touch).
+  vec3 p = h.uvw_in;
+  if (span.x <= 0.0 && inside_at(solid, P, D, 0.5 * h.t_in, p, h.iterations)) {
+    h.t_in = 0.0;
+    h.face_in = -1;
+    h.uvw_in = p;
+    h.normal = -Dn;
+    return h;
+  }
+  p = h.uvw_out;
+  if (span.y >= 1.0 && inside_at(solid, P, D, 0.5 * (h.t_out + 1.0), p, h.iterations)) {
+    h.t_out = 1.0;
+    h.face_out = -1;
+    h.uvw_out = p;
   }
   return h;
 }

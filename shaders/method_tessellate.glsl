@@ -24,7 +24,7 @@ void main() {
   float lambert = max(dot(normal, -u_light_dir), 0.0);
   out_color = color_output(vec4(solid_color(v_solid) * (0.15 + 0.85 * lambert), 1.0));
   if (WRITE_DATA) {
-    out_depth = vec4(t * length(D), t, t, float(v_solid));  // .z (t_out) from the second pass
+    out_depth = vec4(t * length(D) * u_length_unit, t, t, float(v_solid));  // .z (t_out) from the second pass
     out_normal = vec4(normal, 0.0);
     out_entry = vec4(v_uvw, float(v_face));
     out_exit = vec4(v_uvw, float(v_face));

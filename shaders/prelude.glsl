@@ -23,6 +23,7 @@ uniform vec3 u_right;
 uniform vec3 u_up;
 uniform vec2 u_extent;         // half width and half height of the image plane
 uniform float u_far;           // segment length
+uniform float u_length_unit;   // world length of one program unit (renderer/render_plan.cpp): Z = t·|Q − P|·this
 uniform sampler2D u_seg_p;     // intersect mode: P and Q of segment (x, y)
 uniform sampler2D u_seg_q;
 uniform vec4 u_background;     // colour of pixels whose ray misses every solid

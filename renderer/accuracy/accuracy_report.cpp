@@ -72,8 +72,9 @@ AccuracyReport run_accuracy(RenderDevice& device, const Scene& scene, const Accu
     r.heatmap.height = r.height;
     r.heatmap.color.assign(segments.size() * 4, 1.0f);
   }
+  const ReferenceFn exact_near = exact_reference(scene.solids);
   for (std::size_t i = 0; i < segments.size(); ++i) {
-    const Comparison c = compare_hit(mine[i], ref[i], segments[i], polytopes, options.tolerance);
+    const Comparison c = compare_hit(mine[i], ref[i], segments[i], polytopes, options.tolerance, exact_near);
     r.tally.add(c);
     r.hits_method += mine[i].hit;
     r.hits_reference += ref[i].hit;
@@ -114,10 +115,11 @@ nlohmann::json accuracy_json(const AccuracyReport& r) {
        {{"ambiguous_ulps", r.tolerance.ambiguous_ulps},
         {"depth_relative", r.tolerance.depth_relative},
         {"epsilon_max", r.epsilon_max},
-        {"rule", "ambiguous: the float-rounded pixel segment passes within eps = ambiguous_ulps * 2^-23 * S of a "
-                 "polytope edge, or an endpoint lies within eps of the surface (S = max |coordinate| of the solid's "
-                 "vertices and the segment's endpoints); a mismatch is a hit/miss disagreement or |dt| * |Q-P| > "
-                 "depth_relative * solid diameter"}}},
+        {"rule", "a touch (chord <= depth_relative * solid diameter) counts as a miss; a mismatch is a hit/miss "
+                 "disagreement, another solid, or |dt| * |Q-P| > depth_relative * solid diameter; it is ambiguous "
+                 "only when the exact answer for the segment moved by eps = ambiguous_ulps * 2^-23 * S (404 "
+                 "perturbations: shifted, one end moved, tilted; S = max |coordinate| of the solid's vertices and "
+                 "the segment's endpoints) agrees with the method, else wrong"}}},
       {"coverage",
        {{"pixels", t.segments},
         {"hits_method", r.hits_method},

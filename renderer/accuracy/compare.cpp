@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "renderer/cpu_methods.h"
+
 namespace tpps {
 
 namespace {
@@ -16,34 +18,107 @@ double ambiguity_epsilon(const Polytope& polytope, const Segment& segment, const
   return tol.ambiguous_ulps * std::ldexp(1.0, -23) * s;
 }
 
-bool near_boundary(const Polytope& polytope, const Segment& segment, double epsilon) {
-  return distance_to_edges(polytope, segment) <= epsilon || distance_to_surface(polytope, segment.p) <= epsilon ||
-         distance_to_surface(polytope, segment.q) <= epsilon;
+ReferenceFn exact_reference(const std::vector<Solid>& solids) {
+  return [solids](const std::vector<Segment>& segments) {
+    std::vector<SegmentHit> best(segments.size());
+    for (std::size_t k = 0; k < solids.size(); ++k) {
+      const std::vector<SegmentHit> hits = exact_intersect(solids[k], segments);
+      for (std::size_t i = 0; i < segments.size(); ++i)
+        if (hits[i].hit && (!best[i].hit || hits[i].t_in < best[i].t_in)) {
+          best[i] = hits[i];
+          best[i].solid = static_cast<int>(k);
+        }
+    }
+    return best;
+  };
 }
 
+namespace {
+constexpr int kTilts = 64;  // crossing points of the tilted perturbations: t = k / kTilts
+}  // namespace
+
+std::vector<Segment> perturbed_segments(const Segment& segment, double epsilon) {
+  std::vector<glm::dvec3> axes;
+  for (int a = 0; a < 3; ++a)
+    for (double sign : {1.0, -1.0}) {
+      glm::dvec3 d(0.0);
+      d[a] = sign * epsilon;
+      axes.push_back(d);
+    }
+  const double e = epsilon / std::sqrt(3.0);
+  for (int i = 0; i < 8; ++i) axes.emplace_back(i & 1 ? e : -e, i & 2 ? e : -e, i & 4 ? e : -e);
+  std::vector<Segment> out;
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    const glm::dvec3& d = axes[k];
+    out.push_back({segment.p + d, segment.q + d});  // shifted
+    if (k >= 6) continue;
+    out.push_back({segment.p + d, segment.q});  // one end moved
+    out.push_back({segment.p, segment.q + d});
+    // Tilted: the ends moved to opposite sides, P by a·d and Q by −b·d with a, b ≤ 1, so a
+    // segment that lay in a plane crosses it at c = a / (a + b), for c = 1/64 … 63/64.
+    for (int k = 1; k < kTilts; ++k) {
+      const double c = double(k) / kTilts;
+      out.push_back({segment.p + d * std::min(1.0, c / (1.0 - c)), segment.q - d * std::min(1.0, (1.0 - c) / c)});
+    }
+  }
+  return out;
+}
+
+namespace {
+// A hit whose chord is a touch counts as a miss.
+bool real_hit(const SegmentHit& h, const Segment& segment, double diameter, const Tolerance& tol) {
+  return h.hit && (h.t_out - h.t_in) * glm::length(segment.q - segment.p) > tol.depth_relative * diameter;
+}
+}  // namespace
+
 Comparison compare_hit(const SegmentHit& m, const SegmentHit& ref, const Segment& segment,
-                       const std::vector<Polytope>& polytopes, const Tolerance& tol) {
+                       const std::vector<Polytope>& polytopes, const Tolerance& tol, const ReferenceFn& reference_at) {
   Comparison c;
+  auto diameter_of = [&](int solid) {
+    if (polytopes.empty()) return 0.0;
+    return polytopes[std::clamp(solid, 0, static_cast<int>(polytopes.size()) - 1)].diameter;
+  };
+  const double length = glm::length(segment.q - segment.p);
   c.non_finite = m.hit && !(std::isfinite(m.t_in) && std::isfinite(m.t_out));
-  c.both_hit = m.hit && ref.hit;
-  c.hole = ref.hit && !m.hit;
-  c.spurious = m.hit && !ref.hit;
+  const bool m_hit = c.non_finite || real_hit(m, segment, diameter_of(m.solid), tol);
+  const bool ref_hit = real_hit(ref, segment, diameter_of(ref.solid), tol);
+  c.both_hit = m_hit && ref_hit;
+  c.hole = ref_hit && !m_hit;
+  c.spurious = m_hit && !ref_hit;
   if (c.both_hit && !c.non_finite) {
     c.t_error = std::max(std::abs(m.t_in - ref.t_in), std::abs(m.t_out - ref.t_out));
-    double diameter = 0.0;
-    const int solid = std::clamp(ref.solid, 0, static_cast<int>(polytopes.size()) - 1);
-    if (!polytopes.empty()) diameter = polytopes[solid].diameter;
-    c.depth_off = c.t_error * glm::length(segment.q - segment.p) > tol.depth_relative * diameter;
+    c.depth_off = c.t_error * length > tol.depth_relative * diameter_of(ref.solid);
   }
-  const bool mismatch = c.hole || c.spurious || c.depth_off || c.non_finite || (m.hit && ref.hit && m.solid != ref.solid);
+  const bool solid_mixup = c.both_hit && polytopes.size() > 1 && m.solid != ref.solid;
+  const bool mismatch = c.hole || c.spurious || c.depth_off || c.non_finite || solid_mixup;
   if (!mismatch) return c;
-  bool ambiguous = false;
-  for (const Polytope& p : polytopes) {
-    const double eps = ambiguity_epsilon(p, segment, tol);
-    c.epsilon = std::max(c.epsilon, eps);
-    ambiguous = ambiguous || near_boundary(p, segment, eps);
+  for (const Polytope& p : polytopes) c.epsilon = std::max(c.epsilon, ambiguity_epsilon(p, segment, tol));
+  c.verdict = Verdict::Wrong;
+  if (c.non_finite || !reference_at) return c;
+  const std::vector<Segment> nearby = perturbed_segments(segment, c.epsilon);
+  const std::vector<SegmentHit> answers = reference_at(nearby);
+  double in_lo = INFINITY, in_hi = -INFINITY, out_lo = INFINITY, out_hi = -INFINITY;
+  bool status_agrees = false;
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const SegmentHit& a = answers[i];
+    const bool a_hit = real_hit(a, nearby[i], diameter_of(a.solid), tol);
+    if (a_hit != m_hit) continue;
+    if (!m_hit) {
+      status_agrees = true;
+      continue;
+    }
+    if (polytopes.size() > 1 && a.solid != m.solid) continue;
+    status_agrees = true;
+    in_lo = std::min(in_lo, a.t_in), in_hi = std::max(in_hi, a.t_in);
+    out_lo = std::min(out_lo, a.t_out), out_hi = std::max(out_hi, a.t_out);
   }
-  c.verdict = ambiguous ? Verdict::Ambiguous : Verdict::Wrong;
+  bool ambiguous = status_agrees;
+  if (ambiguous && m_hit) {
+    const double slack = length > 0.0 ? tol.depth_relative * diameter_of(m.solid) / length : 0.0;
+    ambiguous = m.t_in >= in_lo - slack && m.t_in <= in_hi + slack && m.t_out >= out_lo - slack &&
+                m.t_out <= out_hi + slack;
+  }
+  if (ambiguous) c.verdict = Verdict::Ambiguous;
   return c;
 }
 

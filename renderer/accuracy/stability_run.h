@@ -17,6 +17,13 @@ struct StabilityRow {
   std::string family;
   Method method = Method::NewtonFd;
   Tally tally;
+  /// The first few wrong segments, to reproduce them (`tpps stability --json`).
+  struct Example {
+    Segment segment;
+    Solid solid;
+    SegmentHit method, exact;
+  };
+  std::vector<Example> wrong_examples;
 };
 
 /// Runs `families` with each of `methods` (GPU segment mode or the CPU oracle). The method

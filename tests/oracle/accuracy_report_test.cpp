@@ -53,7 +53,9 @@ TEST(AccuracyReport, NewtonFdStaysAtTheRecordedCounts) {
   EXPECT_LE(r.tally.ambiguous, 0);
   EXPECT_EQ(r.hits_method, r.hits_reference);
   EXPECT_LT(r.t_error.max, 1e-6);
-  EXPECT_GT(r.normal_deg.sum / r.normal_deg.count, 1.0);  // the paper's finite-difference normal is not the facet normal
+  // The authors' normal (origin shifted, direction kept) is the facet normal up to the
+  // difference step: 0.04° on average (keeping Q fixed gave 22°).
+  EXPECT_LT(r.normal_deg.sum / r.normal_deg.count, 0.5);
   long total = 0;
   for (const auto& [steps, count] : r.iterations) total += count;
   EXPECT_EQ(total, 320 * 240);

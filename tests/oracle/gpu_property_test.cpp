@@ -54,7 +54,7 @@ Outcome random_segments(const std::string& preset, int solids, int per_solid, Me
     const auto hits = trace_segments(device(), {solid}, segments, method, {});
     const auto again = trace_segments(device(), {solid}, segments, Method::Exact, {});  // via render_api
     for (std::size_t i = 0; i < hits.size(); ++i) {
-      const Comparison cmp = compare_hit(hits[i], exact[i], segments[i], {poly}, {});
+      const Comparison cmp = compare_hit(hits[i], exact[i], segments[i], {poly}, {}, exact_reference({solid}));
       out.tally.add(cmp);
       if (cmp.verdict == Verdict::Wrong && std::getenv("TPPS_DEBUG_WRONG"))  // set it to see the cases
         std::printf("WRONG %s P=(%.17g,%.17g,%.17g) Q=(%.17g,%.17g,%.17g) gpu hit=%d [%.9g,%.9g] f%d/%d it=%d exact hit=%d [%.9g,%.9g] f%d/%d pts A=(%g,%g,%g) B=(%g,%g,%g) C=(%g,%g,%g) D=(%g,%g,%g)\n",
@@ -94,12 +94,15 @@ TEST(GpuVsExact, ExactThroughTheApiAgreesWithItself) {
 }
 
 TEST(StabilityRegression, NewtonFdFailureCountsStayAtOrBelowTheRecordedOnes) {
-  // family -> recorded wrong, ambiguous (seed 1, 2048 segments over 8 solids per family).
+  // family -> recorded wrong, ambiguous (seed 1, 2048 segments over 8 solids per family),
+  // under the strict yardstick (renderer/accuracy/compare.h: ambiguous only where the exact
+  // answer changes under float32-sized perturbations) and newton-fd as the authors' program
+  // runs it (the last iterate, open (0, 1), |det J| < Δ singular).
   const std::map<std::string, std::pair<long, long>> recorded = {
-      {"generic", {0, 0}},        {"vertex", {0, 688}},        {"edge", {0, 342}},
-      {"face-plane", {0, 782}},   {"graze-1e-3", {3, 0}},      {"graze-1e-7", {0, 82}},
-      {"sliver", {1, 0}},         {"offset-1e4", {562, 20}},   {"scaled-1e-4", {254, 0}},
-      {"eye-inside", {2048, 0}},  {"ends-on-face", {0, 115}},  {"degenerate-faces", {0, 693}}};
+      {"generic", {0, 0}},         {"vertex", {163, 0}},       {"edge", {357, 0}},
+      {"face-plane", {6, 1121}},   {"graze-1e-3", {3, 0}},     {"graze-1e-7", {0, 0}},
+      {"sliver", {1, 0}},          {"offset-1e4", {176, 406}}, {"scaled-1e-4", {1035, 0}},
+      {"eye-inside", {2048, 0}},   {"ends-on-face", {993, 0}}, {"degenerate-faces", {312, 0}}};
   const auto rows = run_stability(device(), stability_families(1), {Method::NewtonFd, Method::Exact});
   ASSERT_EQ(rows.size(), 2 * recorded.size());
   for (const StabilityRow& row : rows) {
