@@ -67,7 +67,7 @@ ResolvedCamera resolve_camera(const Scene& scene) {
   cam.extent_x = half_h * aspect;
   cam.extent_y = half_h;
   // Perspective rays are longer than the view axis by at most the corner factor.
-  cam.far = req.far.value_or(far_needed * 1.01 + 1e-9);
+  cam.far = req.far.value_or(far_needed * 1.01);  // relative only: an absolute term would swamp tiny scenes
   return cam;
 }
 

@@ -73,7 +73,11 @@ Bounds box_of(const std::vector<glm::dvec3>& points, std::size_t begin, std::siz
 }
 
 Bounds grown_solid_bounds(Bounds b) {
-  glm::dvec3 margin = 0.05 * (b.hi - b.lo) + 1e-9;
+  // Relative only (an absolute term would swamp a solid 1e-12 in size): 5 % of each extent and
+  // 1e-9 of the largest, for axes along which the solid is flat.
+  const glm::dvec3 extent = b.hi - b.lo;
+  const double size = std::max({extent.x, extent.y, extent.z, 1e-300});
+  glm::dvec3 margin = 0.05 * extent + 1e-9 * size;
   b.lo -= margin;
   b.hi += margin;
   return b;
@@ -143,8 +147,30 @@ void check_scene_cost(const std::vector<Solid>& solids, const std::string& path)
     add_weights_cost(solids[i], path + "[" + std::to_string(i) + "]", &total);
 }
 
+namespace {
+// Throws when a constant subexpression of `node` (no u, v, w in it) lies beyond float32 range:
+// the GPU methods evaluate the weights in float32, where it becomes ±inf and then NaN (0 · inf),
+// and the solid would render as nothing.
+void check_constants_fit_float(const expr::Node& node, const std::string& path) {
+  for (const expr::NodePtr& arg : node.args) check_constants_fit_float(*arg, path);  // innermost first
+  if (expr::is_constant(node)) {
+    const double value = expr::eval(node, 0.0, 0.0, 0.0);
+    if (!std::isfinite(value) || std::abs(value) > 3.4028234663852886e38) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " = %g is beyond float32 range (|x| <= 3.4e38)", value);
+      throw UserError(path, "the constant " + expr::to_string(node) + buf +
+                                "; the GPU methods compute in float32: rewrite the weight without it");
+    }
+  }
+}
+}  // namespace
+
 void check_weights_sum_to_one(const Solid& solid, const std::string& path, const gl::StopToken& stop) {
   check_weights_cost(solid, path);
+  const std::vector<bool> derived = composite_weights(solid);  // "1 - the others": report the user's weight
+  for (std::size_t k = 0; k < solid.weights.size(); ++k)
+    if (!derived[k]) check_constants_fit_float(*solid.weights[k],
+                              path + ".weights" + (k < solid.point_names.size() ? "." + solid.point_names[k] : ""));
   const std::vector<glm::dvec3> uvw = cube_grid_staggered(kGrid);
   const std::vector<double> f = SolidSampler(solid).weights(uvw, stop);
   for (std::size_t i = 0; i < uvw.size(); ++i) {
@@ -225,7 +251,7 @@ std::vector<Bounds> all_face_bounds(const Solid& solid, const gl::StopToken& sto
   std::vector<Bounds> out;
   for (int face = 0; face < 6; ++face) {
     Bounds b = box_of(m, face * per_face, (face + 1) * per_face);
-    glm::dvec3 margin = 0.1 * (b.hi - b.lo) + 1e-6 * glm::length(whole.hi - whole.lo) + 1e-12;
+    glm::dvec3 margin = 0.1 * (b.hi - b.lo) + 1e-6 * glm::length(whole.hi - whole.lo);
     b.lo -= margin;
     b.hi += margin;
     out.push_back(b);

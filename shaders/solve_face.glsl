@@ -79,7 +79,17 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
 bool face_root(int solid, int face, int k, vec3 P, vec3 D, vec2 span, bool curved, out vec3 root,
                out vec3 normal, out vec3 inward, inout int iterations) {
   if (!newton_face(solid, face, P, D, face_seed(k, span), curved, root, normal, inward, iterations)) return false;
-  if (!in_band(root)) return false;
-  root = clamp(root, 0.0, 1.0);
+  if (in_band(root)) {
+    root = clamp(root, 0.0, 1.0);
+    return true;
+  }
+  // Where a face collapses (a tetrahedron's apex, a pole), its free parameter is arbitrary at
+  // the root and Newton may leave it outside [0, 1]: the root still counts when the clamped
+  // parameters give the same point.
+  if (root.z < -kBandT || root.z > 1.0 + kBandT || any(isnan(root))) return false;
+  vec3 clamped = clamp(root, 0.0, 1.0);
+  vec3 X = P + clamped.z * D;
+  if (length(solid_point(solid, face_uvw(face, clamped.xy)) - X) > 1e-6 * (length(P) + length(P + D))) return false;
+  root = clamped;
   return true;
 }
