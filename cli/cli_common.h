@@ -12,9 +12,17 @@
 
 namespace tpps::cli {
 
-/// Exit codes of every subcommand: ok; a failure (internal error, I/O error writing output,
-/// a failed job or comparison where documented); bad input the user can fix.
-inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
+/// Exit codes of every subcommand, so a pipeline can tell them apart: ok; a failure of tpps
+/// or its environment (internal error, I/O error writing an output); bad input the user can
+/// fix (usage, scene, --set, environment variable); the command ran to its end but a check
+/// it made did not pass (a golden or compare mismatch, a failed batch job, a threshold).
+inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitCheckFailed = 3;
+
+/// The exit-code table shown in every `--help` footer (and README/api.md).
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 ok; 1 internal or I/O error (a crash, disk full, unwritable output);\n"
+    "2 bad input or usage (scene, --set, flag, TPPS_* variable; the message names it);\n"
+    "3 a check failed (golden/compare mismatch, a failed batch job, a threshold not met).";
 
 /// Adds --backend (auto|egl-device|egl-surfaceless|osmesa) to a subcommand.
 void add_backend_option(CLI::App& cmd, std::string& backend);

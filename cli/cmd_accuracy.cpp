@@ -4,6 +4,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/scene_set.h"
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
 #include "renderer/face_planes.h"
@@ -15,12 +16,23 @@ namespace tpps::cli {
 namespace {
 struct AccuracyArgs {
   std::string scene, method, against = "exact", output, heatmap, backend;
+  std::vector<std::string> sets;
   int width = 0, height = 0;
+  long max_wrong = -1;  // --max-wrong; -1: no threshold
   double ambiguous_ulps = Tolerance{}.ambiguous_ulps, depth_relative = Tolerance{}.depth_relative;
 };
 
+// Exit 3 (a check failed) when --max-wrong is given and more pixels than it are wrong.
+int threshold_exit(long wrong, long max_wrong) {
+  if (max_wrong < 0 || wrong <= max_wrong) return kExitOk;
+  std::cerr << "tpps accuracy: threshold not met: " << wrong << " wrong pixels, --max-wrong " << max_wrong << "\n";
+  return kExitCheckFailed;
+}
+
 int run_accuracy_command(const AccuracyArgs& a) {
+  const std::vector<SceneSet> sets = parse_sets(a.sets);
   nlohmann::json request = parse_json_text(read_input(a.scene));
+  apply_sets(request, sets);
   if (request.is_object()) {
     if (!a.method.empty()) request["method"] = a.method;
     if (a.width || a.height) {
@@ -46,7 +58,7 @@ int run_accuracy_command(const AccuracyArgs& a) {
     const std::string text = curved_accuracy_json(curved).dump(2) + "\n";
     if (a.output.empty()) std::cout << text;
     else write_file_atomic(a.output, std::vector<unsigned char>(text.begin(), text.end()));
-    return kExitOk;
+    return threshold_exit(curved.holes + curved.spurious + curved.depth_off, a.max_wrong);
   }
   const AccuracyReport report = run_accuracy(device, scene, options);
   const std::string text = accuracy_json(report).dump(2) + "\n";
@@ -59,7 +71,7 @@ int run_accuracy_command(const AccuracyArgs& a) {
               << " ambiguous, max |dt| " << report.t_error.max << "\n";
   }
   if (options.heatmap) write_file_atomic(a.heatmap, encode_png(report.heatmap, {{"method", to_string(report.method)}}));
-  return kExitOk;
+  return threshold_exit(report.tally.wrong, a.max_wrong);
 }
 }  // namespace
 
@@ -83,6 +95,10 @@ static void register_accuracy(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--depth-tolerance", args->depth_relative, "depth tolerance, relative to the solid's diameter")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-wrong", args->max_wrong,
+                  "threshold for CI: exit 3 when more pixels than this are wrong (holes, spurious hits, depth)")
+      ->check(CLI::Range(0L, 1L << 40));
+  add_set_option(*cmd, args->sets);
   add_backend_option(*cmd, args->backend);
   cmd->callback([args, &exit_code] { exit_code = guarded("accuracy", [&] { return run_accuracy_command(*args); }); });
 }

@@ -25,6 +25,8 @@
 #include "cli/batch_report.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/scene_set.h"
+#include "cli/term_style.h"
 #include "renderer/error.h"
 #include "renderer/image_encode.h"
 #include "renderer/render_api.h"
@@ -43,6 +45,7 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 
 struct BatchArgs {
   std::string input, output_dir, format, shard = "0/1", backend;
+  std::vector<std::string> sets;
   std::size_t turntable = 0;
   int width = 0, height = 0;
   bool force = false, quiet = false;
@@ -66,22 +69,30 @@ struct InFlight {
 
 class BatchRun {
  public:
-  explicit BatchRun(const BatchArgs& a) : args_(a), shard_(parse_shard(a.shard)) {}
+  explicit BatchRun(const BatchArgs& a)
+      : args_(a), shard_(parse_shard(a.shard)), sets_(parse_sets(a.sets)), colour_(colour_enabled(STDERR_FILENO)) {}
 
+  // Exit 0 all jobs done; 3 some job failed (bad scene, render error: see the report); 1 when
+  // a job failed for the environment's sake (I/O error, internal error) or the report could
+  // not be written.
   int run() {
     prepare_output_dir();
     collect();
     Progress::Mode mode = args_.quiet                ? Progress::Mode::Quiet
-                          : ::isatty(STDOUT_FILENO) ? Progress::Mode::Bar
+                          : ::isatty(STDERR_FILENO) ? Progress::Mode::Bar
                                                     : Progress::Mode::Lines;
-    progress_ = std::make_unique<Progress>(mode, std::cout, std::cerr, std::chrono::seconds(2));
+    progress_ = std::make_unique<Progress>(mode, std::cerr, std::cerr, std::chrono::seconds(2));
     progress_->start_rendering();
     render_all();
     if (first_start_) state_.elapsed_s = std::chrono::duration<double>(Clock::now() - *first_start_).count();
     progress_->finish(state_);
     write_report();
     if (!args_.quiet) std::cout << summary() << std::endl;
-    return state_.failed ? kExitFailure : kExitOk;
+    if (!state_.failed) return kExitOk;
+    for (const Outcome& o : outcomes_)
+      if (o.status == "failed" && o.error && (o.error->kind == IoError::kind() || o.error->kind == "internal"))
+        return kExitFailure;
+    return kExitCheckFailed;
   }
 
  private:
@@ -147,6 +158,7 @@ class BatchRun {
     Outcome& o = outcomes_[i];
     if (job.error) return;  // reported when its turn comes
     nlohmann::json& request = job.request;
+    apply_sets(request, sets_);  // a pointer this scene has no place for fails this job
     std::string format = !args_.format.empty() ? args_.format : job.format_hint;
     if (request.is_object()) {
       nlohmann::json& image = request["image"];
@@ -312,8 +324,8 @@ class BatchRun {
     ++state_.done;
     ++state_.failed;
     const std::string where = o.error->path.empty() ? "" : o.error->path + ": ";
-    progress_->message("tpps batch: job " + std::to_string(jobs_[i].index) + " (" + jobs_[i].source +
-                       ") failed: " + where + o.error->message);
+    progress_->message("tpps batch: job " + std::to_string(jobs_[i].index) + " (" + jobs_[i].source + ") " +
+                       paint("failed", Colour::Red, colour_) + ": " + where + o.error->message);
     progress_->update(state_);
   }
 
@@ -344,6 +356,8 @@ class BatchRun {
 
   BatchArgs args_;
   Shard shard_;
+  std::vector<SceneSet> sets_;
+  bool colour_;
   std::vector<Job> jobs_;
   std::vector<Outcome> outcomes_;
   std::size_t total_jobs_ = 0, programs_compiled_ = 0;
@@ -364,7 +378,8 @@ static void register_batch(CLI::App& app, int& exit_code) {
       "Render many scenes through one GL context: a directory of *.json scenes, a JSONL file\n"
       "(one {\"scene\": SCENE|\"path.json\", \"output\": \"name\"} per line) or a turntable.\n"
       "Outputs are written atomically into DIR with a manifest: a re-run skips complete ones.\n"
-      "Writes DIR/batch-report.json; exit 0 when every job succeeded, 1 when any failed.\n"
+      "Writes DIR/batch-report.json; exit 0 when every job succeeded, 3 when any failed (1 when\n"
+      "one failed for an I/O or internal error). Progress on stderr (a bar on a terminal).\n"
       "  tpps batch scenes/ -o out/\n"
       "  tpps batch jobs.jsonl -o out/ --format exr --shard 0/4\n"
       "  tpps batch --turntable 120 examples/tetrahedron.json -o spin/ --width 320 --height 240");
@@ -384,6 +399,7 @@ static void register_batch(CLI::App& app, int& exit_code) {
   cmd->add_option("--shard", args->shard,
                   "I/N: render only the jobs whose index = I (mod N), 0 <= I < N (e.g. a Kubernetes "
                   "Indexed Job's $JOB_COMPLETION_INDEX)");
+  add_set_option(*cmd, args->sets);
   add_backend_option(*cmd, args->backend);
   cmd->callback([args, &exit_code] {
     exit_code = guarded("batch", [&] { return BatchRun(*args).run(); });

@@ -28,7 +28,7 @@ int run_compare(const CompareArgs& args) {
   } else {
     std::cout << "compare " << args.a << " " << args.b << "\n" << compare_text(r, args.thresholds) << "\n";
   }
-  return r.pass ? kExitOk : kExitFailure;
+  return r.pass ? kExitOk : kExitCheckFailed;
 }
 }  // namespace
 
@@ -39,8 +39,8 @@ static void register_compare(CLI::App& app, int& exit_code) {
       "Compare two images (PNG or EXR; EXR channel by channel, Z = +inf on both sides is equal).\n"
       "A pixel fails when a channel differs by more than --fail; the images fail when more than\n"
       "--failpercent % of the pixels fail or any value differs by more than --hardfail.\n"
-      "Exit 0 pass, 1 fail (or an I/O error writing --diff), 2 bad input (unreadable, not a\n"
-      "regular file, a header claiming more than 2^30 values, different size or channels).\n"
+      "Exit 0 pass, 3 the images differ, 1 an I/O error writing --diff, 2 bad input (unreadable,\n"
+      "not a regular file, a header claiming more than 2^30 values, different size or channels).\n"
       "  tpps compare expected.png actual.png --fail 0.02 --failpercent 0.5 --diff diff.png");
   cmd->add_option("a", args->a, "first image (e.g. the reference)")->required();
   cmd->add_option("b", args->b, "second image")->required();

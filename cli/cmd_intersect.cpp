@@ -3,6 +3,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/scene_set.h"
 #include "renderer/render_api.h"
 #include "renderer/scene_json.h"
 
@@ -11,6 +12,7 @@ namespace tpps::cli {
 static void register_intersect(CLI::App& app, int& exit_code) {
   struct Args {
     std::string request, backend;
+    std::vector<std::string> sets;
     bool compact = false;
   };
   auto args = std::make_shared<Args>();
@@ -20,11 +22,15 @@ static void register_intersect(CLI::App& app, int& exit_code) {
       "Request: {\"solid\": SOLID, \"segments\": [[[Px,Py,Pz],[Qx,Qy,Qz]], ...], \"method\": ...}\n"
       "  tpps intersect examples/paper-example.json");
   cmd->add_option("request", args->request, "intersect request JSON file, or - for stdin")->required();
+  add_set_option(*cmd, args->sets);
   add_backend_option(*cmd, args->backend);
   cmd->add_flag("--compact", args->compact, "print the JSON on one line");
   cmd->callback([args, &exit_code] {
     exit_code = guarded("intersect", [&] {
-      IntersectRequest request = parse_intersect_request(parse_json_text(read_input(args->request)));
+      const std::vector<SceneSet> sets = parse_sets(args->sets);
+      nlohmann::json json = parse_json_text(read_input(args->request));
+      apply_sets(json, sets);
+      IntersectRequest request = parse_intersect_request(json);
       RenderDevice device(backend_options(args->backend));
       nlohmann::json answer = intersect_segments(device, request);
       std::cout << answer.dump(args->compact ? -1 : 2) << "\n";

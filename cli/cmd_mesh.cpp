@@ -33,8 +33,9 @@ static void register_mesh(CLI::App& app, int& exit_code) {
   cmd->callback([args, &exit_code] {
     exit_code = guarded("mesh", [&] {
       MeshOptions options;
+      const std::vector<SceneSet> sets = parse_sets(args->sets);
       nlohmann::json request = parse_json_text(read_input(args->scene));
-      apply_sets(request, args->sets);
+      apply_sets(request, sets);
       Scene scene = parse_mesh_request(request, options);
       if (args->tolerance != 0.0) {
         if (!(args->tolerance > 0.0)) throw UserError("--tolerance", "expected a number > 0");
@@ -54,8 +55,7 @@ static void register_mesh(CLI::App& app, int& exit_code) {
       const Mesh mesh = mesh_scene(scene, options);
       const std::string bytes = encode_mesh(mesh, options.format);
       if (args->output == "-") {
-        std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        std::cout.flush();
+        write_stdout(std::vector<unsigned char>(bytes.begin(), bytes.end()));
       } else {
         write_file_atomic(args->output, std::vector<unsigned char>(bytes.begin(), bytes.end()));
       }

@@ -8,6 +8,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/env_flags.h"
 #include "renderer/error.h"
 #include "server/http_server.h"
 
@@ -77,7 +78,11 @@ static void register_serve(CLI::App& app, int& exit_code) {
   server::ServerOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand(
       "serve", "Run the HTTP render service: POST /v1/render, /v1/intersect; GET /, /v1/presets, /healthz, /metrics.\n"
+               "Every flag --foo-bar may come from the environment variable TPPS_FOO_BAR instead (the\n"
+               "command line wins; a malformed value is an error naming the variable); --backend's\n"
+               "variable is TPPS_GL_BACKEND, as for every command.\n"
                "  tpps serve --port 8080\n"
+               "  TPPS_PORT=8080 TPPS_THREADS=64 tpps serve\n"
                "  curl -s --json @examples/tetrahedron.json http://127.0.0.1:8080/v1/render -o out.png");
   cmd->add_option("--host", o.host, "address to listen on")->default_val(o.host);
   cmd->add_option("--port", o.port, "TCP port; 0 picks a free one (the URL is printed)")
@@ -111,9 +116,12 @@ static void register_serve(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-headers", o.limits.max_header_lines, "header lines per request; beyond it 431 and close")
       ->default_val(o.limits.max_header_lines)->check(CLI::Range(std::size_t{8}, std::size_t{100000}));
   cmd->add_option("--cors-origin", o.cors_origins,
-                  "an origin whose pages may call the API (e.g. http://localhost:3000; '*' for any); repeatable; default: none")
-      ->take_all();
+                  "an origin whose pages may call the API (e.g. http://localhost:3000; '*' for any); repeatable or "
+                  "comma-separated; default: none")
+      ->take_all()
+      ->delimiter(',');
   add_backend_option(*cmd, args->backend);
+  add_env_names(*cmd, {"backend"});
   cmd->callback([args, &exit_code] { exit_code = guarded("serve", [&] { return run_serve(*args); }); });
 }
 

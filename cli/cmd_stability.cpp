@@ -14,6 +14,7 @@ struct StabilityArgs {
   std::string output, backend;
   std::uint64_t seed = 1;
   int segments = 2048, solids = 8;
+  long max_wrong = -1;  // --max-wrong per row; -1: no threshold
   bool json = false;
 };
 
@@ -33,7 +34,14 @@ int run_stability_command(const StabilityArgs& a) {
   }
   if (a.json) std::cout << table.dump(2) << "\n";
   else std::cout << stability_markdown(rows);
-  return kExitOk;
+  int code = kExitOk;
+  for (const StabilityRow& row : rows) {
+    if (a.max_wrong < 0 || row.tally.wrong <= a.max_wrong) continue;
+    std::cerr << "tpps stability: threshold not met: " << row.family << " × " << to_string(row.method) << ": "
+              << row.tally.wrong << " wrong segments, --max-wrong " << a.max_wrong << "\n";
+    code = kExitCheckFailed;
+  }
+  return code;
 }
 }  // namespace
 
@@ -50,6 +58,9 @@ static void register_stability(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", args->seed, "random seed of the families (default 1)");
   cmd->add_option("--segments", args->segments, "segments per family (default 2048)")->check(CLI::Range(8, 1 << 20));
   cmd->add_option("--solids", args->solids, "random solids per family (default 8)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--max-wrong", args->max_wrong,
+                  "threshold for CI: exit 3 when any family × method row has more wrong segments than this")
+      ->check(CLI::Range(0L, 1L << 40));
   cmd->add_flag("--json", args->json, "print the JSON table instead of markdown");
   add_backend_option(*cmd, args->backend);
   cmd->callback([args, &exit_code] { exit_code = guarded("stability", [&] { return run_stability_command(*args); }); });

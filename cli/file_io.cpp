@@ -233,4 +233,9 @@ void write_file_atomic(const std::string& path, const std::vector<unsigned char>
   if (::fsync(dir.get()) != 0 && errno != EINVAL && errno != EROFS) throw_output_error(path, errno);
 }
 
+void write_stdout(const std::vector<unsigned char>& bytes) {
+  std::fflush(stdout);  // anything buffered goes first, never into the middle of the image
+  if (!write_all(STDOUT_FILENO, bytes)) throw IoError(std::string("cannot write to stdout: ") + std::strerror(errno));
+}
+
 }  // namespace tpps::cli

@@ -52,4 +52,9 @@ void write_file_atomic(const std::string& path, const std::vector<unsigned char>
 void write_file_atomic(const std::string& path, const std::vector<unsigned char>& bytes,
                        const std::function<std::string(int attempt)>& candidate);
 
+/// Writes bytes to standard output (`-o -`) in full, unbuffered, so nothing else the process
+/// prints can interleave with a binary image. Throws IoError("cannot write to stdout: ...")
+/// when the write fails (a closed pipe, with SIGPIPE ignored; a full disk behind a redirect).
+void write_stdout(const std::vector<unsigned char>& bytes);
+
 }  // namespace tpps::cli

@@ -3,6 +3,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "cli/env_flags.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -10,19 +11,30 @@ int main(int argc, char** argv) {
       "segment per pixel in a GLSL fragment program on a headless EGL context.\n"
       "Scenes are JSON (see api.md). Examples:\n"
       "  tpps render examples/tetrahedron.json -o out/tetrahedron.png --stats\n"
+      "  tpps render - -o - --format exr --set /image/width=320 < scene.json > frame.exr\n"
       "  tpps intersect examples/paper-example.json\n"
-      "  tpps presets\n"
-      "Exit codes: 0 ok, 1 internal error, 2 bad input.",
+      "  tpps presets",
       "tpps"};
   app.set_version_flag("--version", std::string("tpps ") + TPPS_VERSION);
   app.require_subcommand(1);
+  app.footer(tpps::cli::kExitCodesHelp);
   int exit_code = 0;
   for (const auto& registrar : tpps::cli::registered_commands()) registrar(app, exit_code);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    const std::string own = sub->get_footer();
+    sub->footer(own.empty() ? tpps::cli::kExitCodesHelp : own + "\n" + tpps::cli::kExitCodesHelp);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? 0 : tpps::cli::kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    const std::string message = tpps::cli::name_env_source(app, e.what(), argc, argv);
+    if (message == e.what()) {
+      app.exit(e);
+    } else {
+      std::cerr << message << "\n";
+    }
+    return tpps::cli::kExitBadInput;
   }
   return exit_code;
 }

@@ -130,7 +130,7 @@ def test_broken_dir():
     with open(os.path.join(scenes, "d-syntax.json"), "w") as f:
         f.write('{"solids": [')
     out = os.path.join(WORK, "out")
-    p = tpps("batch", scenes, "-o", out, expect=1)
+    p = tpps("batch", scenes, "-o", out, expect=3)
     check("b-bad.json" in p.stderr and "solids[0].points.B" in p.stderr, "stderr names the bad job and field")
     for good in ("a-good.png", "c-good.png"):
         png_info(os.path.join(out, good))
@@ -158,8 +158,8 @@ def test_jsonl_names_shards():
     with open(jobs, "w") as f:
         f.write("\n".join(json.dumps(line) for line in lines) + "\n\n")
     out = os.path.join(WORK, "out")
-    tpps("batch", jobs, "-o", out, "--shard", "0/2", expect=1)  # jobs 0, 2, 4 (4 fails)
-    tpps("batch", jobs, "-o", out, "--shard", "1/2", expect=1)  # jobs 1, 3 (3 collides)
+    tpps("batch", jobs, "-o", out, "--shard", "0/2", expect=3)  # jobs 0, 2, 4 (4 fails)
+    tpps("batch", jobs, "-o", out, "--shard", "1/2", expect=3)  # jobs 1, 3 (3 collides)
     files = sorted(f for f in os.listdir(out) if not f.startswith("."))
     check(files == ["abs_path_deep.exr", "batch-report.shard-0-of-2.json", "batch-report.shard-1-of-2.json",
                     "escape.png", "from-file.png"], f"outputs {files}")
@@ -228,13 +228,13 @@ def test_compare():
     render(slightly, near)
     render(example_scene(width=32, height=24), small)
     tpps("compare", a, a2, expect=0)
-    p = tpps("compare", a, near, "--json", "--diff", os.path.join(WORK, "diff.png"), expect=1)
+    p = tpps("compare", a, near, "--json", "--diff", os.path.join(WORK, "diff.png"), expect=3)
     j = json.loads(p.stdout)
     check(not j["pass"] and j["failing_pixels"] > 0 and 0 < j["max_error"] < 0.05, f"near: {j}")
     check(j["psnr"] > 30, "slightly different: high PSNR")
     check(png_info(os.path.join(WORK, "diff.png")) == (64, 48), "diff image written")
     tpps("compare", a, near, "--fail", "0.02", expect=0)
-    tpps("compare", a, near, "--failpercent", "100", "--hardfail", "0.001", expect=1)
+    tpps("compare", a, near, "--failpercent", "100", "--hardfail", "0.001", expect=3)
     p = tpps("compare", a, small, expect=2)
     check("64x48 vs 32x24" in p.stderr, "size mismatch is named")
     tpps("compare", a, os.path.join(WORK, "missing.png"), expect=2)
@@ -249,7 +249,7 @@ def test_compare():
     p = tpps("compare", e1, e3, "--json", "--failpercent", "100", expect=0)  # counted as failing pixels
     j = json.loads(p.stdout)
     check(j["failing_pixels"] >= j["nonfinite_mismatches"] > 0, "inf vs finite: failing pixels")
-    p = tpps("compare", e1, e3, "--json", "--failpercent", "100", "--hardfail", "1e9", expect=1)
+    p = tpps("compare", e1, e3, "--json", "--failpercent", "100", "--hardfail", "1e9", expect=3)
     j = json.loads(p.stdout)
     check(j["channels"]["Z"]["nonfinite_mismatches"] > 0 and j["channels"]["Z"]["max_error"] is None,
           f"inf vs finite Z fails: {j['channels']['Z']}")
@@ -265,13 +265,13 @@ def test_golden():
     scene = example_scene(camera={"orbit": {"theta": 1.0, "phi": 1.2, "radius": 12}})
     scene["golden"] = {"fail": 0.05, "failpercent": 1.0}
     write_json(os.path.join(gdir, "spun.json"), scene)
-    p = tpps("golden", gdir, "--output-dir", out, expect=1)  # missing references: written, failing
+    p = tpps("golden", gdir, "--output-dir", out, expect=3)  # missing references: written, failing
     check(p.stdout.count("no reference") == 2, "missing references reported")
     png_info(os.path.join(gdir, "tet.png"))
     tpps("golden", gdir, "--output-dir", out, expect=0)
     # Break one reference: the other scene's image.
     shutil.copy(os.path.join(gdir, "spun.png"), os.path.join(gdir, "tet.png"))
-    p = tpps("golden", gdir, "--output-dir", out, expect=1)
+    p = tpps("golden", gdir, "--output-dir", out, expect=3)
     check("FAIL tet" in p.stdout and "PASS spun" in p.stdout, "only tet fails")
     check(png_info(os.path.join(out, "tet.diff.png")) == (64, 48), "diff written")
     png_info(os.path.join(out, "tet.actual.png"))
@@ -281,12 +281,12 @@ def test_golden():
     check(not os.path.exists(os.path.join(out, "tet.diff.png")), "stale diff removed on pass")
     # Without --output-dir, failures are written beside the scene.
     shutil.copy(os.path.join(gdir, "spun.png"), os.path.join(gdir, "tet.png"))
-    tpps("golden", gdir, expect=1)
+    tpps("golden", gdir, expect=3)
     png_info(os.path.join(gdir, "tet.diff.png"))
     bad = example_scene()
     bad["golden"] = {"fial": 1}
     write_json(os.path.join(gdir, "typo.json"), bad)
-    p = tpps("golden", gdir, "--update", expect=1)
+    p = tpps("golden", gdir, "--update", expect=3)
     check("golden.fial" in p.stdout, "bad threshold key named")
     tpps("golden", os.path.join(WORK, "nowhere"), expect=2)
 

@@ -74,7 +74,7 @@ def test_batch_deep_nesting():
     open(os.path.join(scenes, "b-deep.json"), "w").write(deep_scene())
     write_json(os.path.join(scenes, "c-good.json"), example_scene(camera={"orbit": {"theta": 1.0}}))
     out = path("out")
-    run("batch", scenes, "-o", out, expect=1)  # 1: some job failed
+    run("batch", scenes, "-o", out, expect=3)  # 3: some job failed
     png_info(os.path.join(out, "a-good.png"))
     png_info(os.path.join(out, "c-good.png"))
     jobs = jobs_by_source(out)
@@ -88,7 +88,7 @@ def test_batch_deep_nesting():
         f.write('{"scene": ' + deep_scene() + ', "output": "deep"}\n')
         f.write(json.dumps({"scene": example_scene(), "output": "last"}) + "\n")
     out = path("out-jsonl")
-    run("batch", lines, "-o", out, expect=1)
+    run("batch", lines, "-o", out, expect=3)
     r = base.report(out)
     check([j["status"] for j in r["jobs"]] == ["ok", "failed", "ok"], f"statuses {r['jobs']}")
 
@@ -103,7 +103,7 @@ def test_batch_unreadable_scenes():
         f.write('{"scene": "' + "x" * (64 << 20) + '"}\n')  # a line over the 64 MiB cap
         f.write(json.dumps({"scene": example_scene(), "output": "after-long-line"}) + "\n")
     out = path("out")
-    run("batch", lines, "-o", out, expect=1)
+    run("batch", lines, "-o", out, expect=3)
     r = base.report(out)
     jobs = r["jobs"]
     check([j["status"] for j in jobs] == ["failed", "failed", "ok", "failed", "ok"], f"statuses {jobs}")
@@ -120,7 +120,7 @@ def test_batch_unreadable_scenes():
     os.mkdir(os.path.join(scenes, "b.json"))
     os.mkfifo(os.path.join(scenes, "c.json"))
     out = path("out-dir")
-    run("batch", scenes, "-o", out, expect=1)
+    run("batch", scenes, "-o", out, expect=3)
     jobs = jobs_by_source(out)
     check(jobs["a.json"]["status"] == "ok", "good scene rendered")
     check("directory" in jobs["b.json"]["error"]["message"] and "FIFO" in jobs["c.json"]["error"]["message"],
@@ -137,7 +137,7 @@ def test_batch_invalid_utf8():
     open(os.path.join(os.fsencode(scenes), b"b-\xff.json"), "wb").write(b"{")  # file name not UTF-8
     open(os.path.join(scenes, "c.json"), "wb").write(b"\xff\xfe")
     out = path("out")
-    p = run("batch", scenes, "-o", out, expect=1)
+    p = run("batch", scenes, "-o", out, expect=3)
     check("internal error" not in p.stderr, "no internal error")
     r = base.report(out)  # before the fix: no report (the JSON dump threw on the byte)
     check([j["status"] for j in r["jobs"]] == ["ok", "failed", "failed"], f"statuses {r['jobs']}")
@@ -220,7 +220,7 @@ def test_huge_images():
     write_json(os.path.join(gdir, "b.json"), example_scene())
     run("golden", gdir, "--update", expect=0)
     huge_png(os.path.join(gdir, "a.png"))
-    p = run("golden", gdir, "--output-dir", path("golden-out"), expect=1)
+    p = run("golden", gdir, "--output-dir", path("golden-out"), expect=3)
     check("FAIL a: " in p.stdout and "50000x50000" in p.stdout and "PASS b" in p.stdout, "golden names it")
 
 
@@ -253,7 +253,7 @@ def test_output_symlinks():
     write_json(other + ".json", example_scene(camera={"orbit": {"theta": 1.0}}))
     run("render", other + ".json", "-o", other, expect=0)
     run(path("victim"), path("diff.png"), "compare", path("out.png"), other, "--diff", path("diff.png"), shell=plant,
-        expect=1)
+        expect=3)
     check(precious() and png_info(path("diff.png")) == (64, 48), "diff written safely")
 
 
@@ -283,7 +283,7 @@ def test_io_errors():
         for name, scene in (("small", small), ("large", large), ("small2", small)):
             f.write(json.dumps({"scene": scene, "output": name}) + "\n")
     out = path("out-mixed")
-    run("batch", lines, "-o", out, fsize=3500, expect=1)
+    run("batch", lines, "-o", out, fsize=3500, expect=1)  # 1: a job failed for an I/O error
     jobs = base.report(out)["jobs"]
     check([j["status"] for j in jobs] == ["ok", "failed", "ok"], f"statuses {jobs}")
     check(jobs[1]["error"]["kind"] == "io_error" and "File too large" in jobs[1]["error"]["message"], f"{jobs[1]}")
