@@ -17,13 +17,9 @@ int main(int argc, char** argv) {
       "tpps"};
   app.set_version_flag("--version", std::string("tpps ") + TPPS_VERSION);
   app.require_subcommand(1);
-  app.footer(tpps::cli::kExitCodesHelp);
+  app.footer(tpps::cli::kExitCodesHelp);  // CLI11 prints it under every subcommand's --help too
   int exit_code = 0;
   for (const auto& registrar : tpps::cli::registered_commands()) registrar(app, exit_code);
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-    const std::string own = sub->get_footer();
-    sub->footer(own.empty() ? tpps::cli::kExitCodesHelp : own + "\n" + tpps::cli::kExitCodesHelp);
-  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
