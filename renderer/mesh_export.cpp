@@ -144,7 +144,7 @@ class Welder {
 
 }  // namespace
 
-Mesh mesh_solid(const Solid& solid, double tolerance) {
+Mesh mesh_solid(const Solid& solid, double tolerance, MeshParameters* parameters) {
   const SolidEval ev(solid);
   const Estimate e = estimate(ev);
   const double tol = tolerance > 0 ? tolerance : 1e-4 * std::max(e.diameter, 1e-300);
@@ -185,13 +185,19 @@ Mesh mesh_solid(const Solid& solid, double tolerance) {
     return id;
   };
   const double min_area2 = std::pow(1e-12 * std::max(e.diameter, 1e-300), 4);
-  auto triangle = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+  int face = 0;
+  glm::dvec3 corner[4];  // parameters of the current quad's corners (q order)
+  auto triangle = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, int ia, int ib, int ic) {
     if (a == b || b == c || a == c) return;
     const glm::dvec3 cr = glm::cross(mesh.vertices[b] - mesh.vertices[a], mesh.vertices[c] - mesh.vertices[a]);
     if (glm::dot(cr, cr) <= min_area2) return;  // collapsed (collinear) triangle
     mesh.triangles.push_back({a, b, c});
+    if (parameters) {
+      parameters->face.push_back(static_cast<std::uint8_t>(face));
+      parameters->corner_uvw.push_back({corner[ia], corner[ib], corner[ic]});
+    }
   };
-  for (int face = 0; face < 6; ++face) {
+  for (face = 0; face < 6; ++face) {
     int ax, ay;
     face_axes(face, ax, ay);
     const int fixed = face / 2;
@@ -209,20 +215,24 @@ Mesh mesh_solid(const Solid& solid, double tolerance) {
           c[k][ax] = i + di[k];
           c[k][ay] = j + dj[k];
           q[k] = vertex(c[k][0], c[k][1], c[k][2]);
+          corner[k] = glm::dvec3(double(c[k][0]) / n[0], double(c[k][1]) / n[1], double(c[k][2]) / n[2]);
         }
-        if (flip) std::swap(q[1], q[3]);
+        if (flip) std::swap(q[1], q[3]), std::swap(corner[1], corner[3]);
         const auto& V = mesh.vertices;
         if (glm::length(V[q[0]] - V[q[2]]) <= glm::length(V[q[1]] - V[q[3]])) {
-          triangle(q[0], q[1], q[2]);
-          triangle(q[0], q[2], q[3]);
+          triangle(q[0], q[1], q[2], 0, 1, 2);
+          triangle(q[0], q[2], q[3], 0, 2, 3);
         } else {
-          triangle(q[0], q[1], q[3]);
-          triangle(q[1], q[2], q[3]);
+          triangle(q[0], q[1], q[3], 0, 1, 3);
+          triangle(q[1], q[2], q[3], 1, 2, 3);
         }
       }
   }
-  if (mesh_volume(mesh) < 0)
+  if (mesh_volume(mesh) < 0) {
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+    if (parameters)
+      for (auto& c : parameters->corner_uvw) std::swap(c[1], c[2]);
+  }
   mesh.solid_of.assign(mesh.triangles.size(), 0);
   return mesh;
 }

@@ -39,11 +39,20 @@ MeshFormat parse_mesh_format(const std::string& name, const std::string& path);
 /// A whole mesh request: the scene (without "mesh") and the options.
 Scene parse_mesh_request(const nlohmann::json& request, MeshOptions& options);
 
+/// Where each triangle of mesh_solid() came from: its parameter face (0..5 = u=0 ... w=1)
+/// and the (u, v, w) of its three corners before welding, so a caller can refine a point on
+/// a triangle back onto the true face (the Embree peer in renderer/peer does).
+struct MeshParameters {
+  std::vector<std::uint8_t> face;                    // per triangle
+  std::vector<std::array<glm::dvec3, 3>> corner_uvw;  // per triangle, in triangle order
+};
+
 /// The boundary of `solid`: one lattice over the six faces of the parameter cube (shared
 /// edges share vertices), resolution per parameter axis from a chord-error estimate
 /// (normal curvature of each face, curvature of each edge), collapsed faces welded away,
 /// orientation flipped where the signed volume is negative. `tolerance` <= 0: default.
-Mesh mesh_solid(const Solid& solid, double tolerance);
+/// `parameters`, when given, receives each triangle's face and corner parameters.
+Mesh mesh_solid(const Solid& solid, double tolerance, MeshParameters* parameters = nullptr);
 /// Every solid of the scene, appended.
 Mesh mesh_scene(const Scene& scene, const MeshOptions& options);
 

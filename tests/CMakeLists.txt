@@ -8,7 +8,7 @@ target_compile_definitions(tpps_unit_tests PRIVATE
 gtest_discover_tests(tpps_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Areas with their own test binaries and end-to-end tests (each has a CMakeLists.txt).
-foreach(area oracle server batch e2e reference deploy bench mesh client program_cache)
+foreach(area oracle server batch e2e reference deploy bench mesh client program_cache peer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,0 +1,56 @@
+#pragma once
+// The Embree peer: an independent ray caster for the accuracy tests. It traces a segment
+// P→Q (t ∈ [0,1], api.md) against the peer's triangles (peer_mesh.h) and returns every
+// inside-interval:
+// - the segment's line is clipped to the mesh's bounding box in double and Embree
+//   (float32, robust mode, scene recentred and scaled to unit size) casts one ray from the
+//   box entry, collecting every crossing through an intersect filter;
+// - each crossing's t is recomputed in double: the plane of the (double) triangle for hull
+//   meshes, a Newton/LM polish of M(face; x, y) = P + t·(Q − P) from the triangle's
+//   parameters for tessellations (kept only when it converges near the mesh crossing);
+// - entries and exits come from the triangle's orientation (outward): runs of one kind at
+//   the same t (a crossing through a shared edge) count once, and the ray starts outside the
+//   box, so a segment that starts inside gets t_in = 0 by parity, not by a guess.
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "renderer/peer/peer_mesh.h"
+#include "renderer/scene.h"
+
+namespace tpps::peer {
+
+/// The peer's answer for one segment.
+struct PeerAnswer {
+  std::vector<std::pair<double, double>> intervals;  // inside-intervals within [0,1], sorted
+  int crossings = 0;   // crossings found on the traced part of the line
+  int defects = 0;     // two entries (or exits) in a row: a parity defect of the mesh
+  int unpolished = 0;  // tessellation crossings whose polish failed (mesh t kept)
+};
+
+class EmbreePeer {
+ public:
+  /// Builds the mesh and the BVH (timed separately: mesh_seconds, bvh_seconds).
+  explicit EmbreePeer(const Solid& solid, double relative_tolerance = 1e-5);
+  ~EmbreePeer();
+  EmbreePeer(const EmbreePeer&) = delete;
+  EmbreePeer& operator=(const EmbreePeer&) = delete;
+
+  /// Every inside-interval of `segment` (thread-safe).
+  PeerAnswer trace(const Segment& segment) const;
+  /// Embree alone: first hit (rtcIntersect1, no filter, no refinement) along the segment;
+  /// true when there is one. For measuring Embree's raw speed on the same rays.
+  bool first_hit(const Segment& segment) const;
+
+  const PeerMesh& mesh() const { return mesh_; }
+  double mesh_seconds() const { return mesh_seconds_; }
+  double bvh_seconds() const { return bvh_seconds_; }
+
+ private:
+  struct Impl;
+  PeerMesh mesh_;
+  std::unique_ptr<Impl> impl_;
+  double mesh_seconds_ = 0.0, bvh_seconds_ = 0.0;
+};
+
+}  // namespace tpps::peer

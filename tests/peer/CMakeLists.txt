@@ -1,0 +1,6 @@
+# The Embree peer (renderer/peer): its self-checks against the exact oracle, and the seeded
+# random-scene property test of every GLSL method against it.
+file(GLOB TPPS_PEER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(tpps_peer_tests ${TPPS_PEER_TEST_SOURCES})
+target_link_libraries(tpps_peer_tests PRIVATE tpps_peer tpps_core tpps_oracle GTest::gtest GTest::gtest_main)
+gtest_discover_tests(tpps_peer_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,104 @@
+// Seeded random-scene property test: every GLSL ray-casting method against the Embree peer
+// (renderer/peer), on pixel rays of random cameras (api.md) and random segments, over every
+// scene family of peer_scenes.h. Wrong answers (peer_judge.h: outside the perturbation band)
+// are held to the recorded counts: 0 where a method passes today, the count measured at the
+// time of writing for the pairs that fail (`// known failure, issue 15`) so the test is a
+// regression guard that can only go down. Set TPPS_PEER_WRONG=1 to print every wrong case
+// (P, Q, method, family, both answers, the solid as JSON).
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "renderer/peer/peer_run.h"
+
+namespace tpps::peer {
+namespace {
+
+RenderDevice& device() {
+  static RenderDevice d({});
+  return d;
+}
+
+using Key = std::pair<std::string, Method>;
+
+// Recorded wrong counts (seed 15, one scene per family, 16×16 pixels + 48 segments; every
+// wrong case printed with TPPS_PEER_WRONG=1 was also confirmed by the curvilinear reference).
+// Pairs not listed must be 0. What they are:
+// - newton / auto (runs newton on curved solids): a segment wholly inside answers hit:false
+//   (holes, peer [0, 1]); on the spherical-shell octant a pixel gets t_in = 0 with the eye
+//   outside; on the shell, sphere sector and annulus a false "ends inside" (t_out = 1) or a
+//   hole where the ray crosses a thin part.
+// - march: t_out past the true exit on the non-convex / collapsed-pole solids.
+// - far (cylinder sector at ~1e4): newton, march, auto depth errors ~1e-3 on pixel rays
+//   (about one float32 ulp of the world coordinates, although the centre shift should remove it).
+// - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
+//   curved solid, and tiny solids (its absolute Δ = 1e-3).
+const std::map<Key, long>& recorded() {
+  static const std::map<Key, long> r = {
+      {{"annulus-sector", Method::Auto}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
+      {{"annulus-sector", Method::NewtonFd}, 16},  // known failure, issue 15: holes 16 spurious 0 depth 0
+      {{"annulus-sector", Method::Newton}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
+      {{"annulus-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"cylinder-sector", Method::Auto}, 4},  // known failure, issue 15: holes 4 spurious 0 depth 0
+      {{"cylinder-sector", Method::NewtonFd}, 97},  // known failure, issue 15: holes 97 spurious 0 depth 0
+      {{"cylinder-sector", Method::Newton}, 4},  // known failure, issue 15: holes 4 spurious 0 depth 0
+      {{"far", Method::Auto}, 13},  // known failure, issue 15: holes 3 spurious 0 depth 10
+      {{"far", Method::NewtonFd}, 42},  // known failure, issue 15: holes 42 spurious 0 depth 0
+      {{"far", Method::Newton}, 13},  // known failure, issue 15: holes 3 spurious 0 depth 10
+      {{"far", Method::March}, 10},  // known failure, issue 15: holes 0 spurious 0 depth 10
+      {{"hexahedron", Method::NewtonFd}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
+      {{"huge", Method::Auto}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
+      {{"huge", Method::NewtonFd}, 38},  // known failure, issue 15: holes 38 spurious 0 depth 0
+      {{"huge", Method::Newton}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
+      {{"parallelepiped", Method::NewtonFd}, 8},  // known failure, issue 15: holes 8 spurious 0 depth 0
+      {{"prism", Method::NewtonFd}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
+      {{"pyramid", Method::NewtonFd}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
+      {{"sphere-sector", Method::Auto}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
+      {{"sphere-sector", Method::NewtonFd}, 167},  // known failure, issue 15: holes 167 spurious 0 depth 0
+      {{"sphere-sector", Method::Newton}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
+      {{"sphere-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"sphere-shell", Method::Auto}, 3},  // known failure, issue 15: holes 1 spurious 0 depth 2
+      {{"sphere-shell", Method::NewtonFd}, 107},  // known failure, issue 15: holes 107 spurious 0 depth 0
+      {{"sphere-shell", Method::Newton}, 3},  // known failure, issue 15: holes 1 spurious 0 depth 2
+      {{"sphere-shell", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"tetrahedron", Method::NewtonFd}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
+      {{"tiny", Method::NewtonFd}, 100},  // known failure, issue 15: holes 87 spurious 0 depth 13
+  };
+  return r;
+}
+
+TEST(GpuVsPeer, RandomScenesOfEveryFamilyAndMethod) {
+  std::mt19937_64 rng(15);
+  const bool print = std::getenv("TPPS_PEER_WRONG") != nullptr;
+  std::map<Key, MethodTally> tally;
+  PeerStats peer;
+  for (const std::string& family : peer_families()) {
+    const PeerScene ps = random_peer_scene(family, rng, 16, 48);
+    const SceneResult r = run_peer_scene(device(), ps, peer_methods(ps.faceted), print ? 1000 : 0);
+    peer.add(r.peer);
+    for (const auto& [m, t] : r.methods) tally[{family, m}].add(t);
+    for (const WrongCase& w : r.wrong) std::printf("%s\n", describe(w).c_str());
+  }
+  std::printf("peer: %ld scenes, %ld rays, %ld triangles, mesh %.2f s, BVH %.2f s, trace %.2f s, %ld unpolished\n",
+              peer.scenes, peer.rays, peer.triangles, peer.mesh_seconds, peer.bvh_seconds, peer.trace_seconds,
+              peer.unpolished);
+  EXPECT_EQ(peer.defects, 0);
+  for (const auto& [key, t] : tally) {
+    const auto& [family, m] = key;
+    SCOPED_TRACE(family + " / " + to_string(m));
+    std::printf("%-16s %-10s rays %5ld agree %5ld ambiguous %3ld wrong %3ld (holes %ld spurious %ld depth %ld) "
+                "refused %ld max err/tau %.3g gpu %.2f s\n",
+                family.c_str(), to_string(m).c_str(), t.rays, t.agree, t.ambiguous, t.wrong, t.holes, t.spurious,
+                t.depth, t.refused_scenes, t.max_error_over_tau, t.gpu_seconds);
+    EXPECT_EQ(t.refused_scenes, 0);
+    EXPECT_EQ(t.non_finite, 0);
+    const auto it = recorded().find(key);
+    EXPECT_LE(t.wrong, it == recorded().end() ? 0 : it->second);
+  }
+}
+
+}  // namespace
+}  // namespace tpps::peer

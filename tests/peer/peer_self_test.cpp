@@ -1,0 +1,118 @@
+// The peer itself: against the exact oracle on faceted solids (segments that start inside
+// included), against the curvilinear reference on curved ones, and the judge on a broken
+// input (a deliberately shifted solid must come out wrong, not ambiguous).
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "renderer/accuracy/trace.h"
+#include "renderer/cpu_methods.h"
+#include "renderer/peer/embree_peer.h"
+#include "renderer/peer/peer_judge.h"
+#include "renderer/peer/peer_scenes.h"
+#include "renderer/reference/curved_reference.h"
+
+namespace tpps::peer {
+namespace {
+
+// Segments with endpoints in the scene's box: inside and outside.
+long expect_matches(const PeerScene& ps, const std::vector<SegmentHit>& ref, double rel_tol) {
+  const EmbreePeer peer(ps.scene.solids[0]);
+  long compared = 0, hits = 0, starts_inside = 0;
+  for (std::size_t i = 0; i < ps.segments.size(); ++i) {
+    const Segment& s = ps.segments[i];
+    const double tau = 1e-6 * peer.mesh().diameter;
+    const Summary a = summarize(peer.trace(s), s, tau), b = summarize(ref[i], s, tau);
+    const double tol = rel_tol * peer.mesh().diameter / glm::length(s.q - s.p);
+    ++compared;
+    hits += a.hit;
+    starts_inside += a.hit && a.t_in == 0.0;
+    EXPECT_EQ(a.hit, b.hit) << ps.family << " segment " << i;
+    if (a.hit && b.hit) {
+      EXPECT_NEAR(a.t_in, b.t_in, tol) << ps.family << " segment " << i;
+      EXPECT_NEAR(a.t_out, b.t_out, tol) << ps.family << " segment " << i;
+    }
+  }
+  EXPECT_GT(hits, compared / 20) << ps.family;
+  return starts_inside;
+}
+
+TEST(EmbreePeer, AgreesWithTheExactOracleOnFacetedSolids) {
+  std::mt19937_64 rng(3);
+  long starts_inside = 0;
+  for (const char* family : {"tetrahedron", "prism", "pyramid", "parallelepiped", "thin"}) {
+    const PeerScene ps = random_peer_scene(family, rng, 1, 400);
+    ASSERT_TRUE(ps.faceted) << family;
+    starts_inside += expect_matches(ps, exact_intersect(ps.scene.solids[0], ps.segments), 1e-12);
+  }
+  EXPECT_GT(starts_inside, 20);
+}
+
+TEST(EmbreePeer, AgreesWithTheCurvilinearReferenceOnCurvedSolids) {
+  std::mt19937_64 rng(4);
+  long starts_inside = 0;
+  for (const char* family : {"cylinder-sector", "sphere-shell", "sphere-sector", "annulus-sector", "hexahedron"}) {
+    const PeerScene ps = random_peer_scene(family, rng, 1, 300);
+    ASSERT_FALSE(ps.faceted) << family;
+    starts_inside += expect_matches(ps, reference_intersect(ps.scene.solids[0], ps.segments), 1e-8);
+  }
+  EXPECT_GT(starts_inside, 20);
+}
+
+TEST(EmbreePeer, FindsEveryIntervalOfANonConvexSolid) {
+  std::mt19937_64 rng(5);
+  const PeerScene ps = random_peer_scene("annulus-sector", rng, 1, 400);
+  const EmbreePeer peer(ps.scene.solids[0]);
+  const auto ref = reference_intersect(ps.scene.solids[0], ps.segments);
+  long two = 0;
+  for (std::size_t i = 0; i < ps.segments.size(); ++i) {
+    const PeerAnswer a = peer.trace(ps.segments[i]);
+    EXPECT_EQ(a.defects, 0);
+    if (a.intervals.size() == 2 && ref[i].intervals.size() == 2) ++two;
+  }
+  EXPECT_GT(two, 0);  // some segments cross the hole
+}
+
+TEST(PeerJudge, ADeliberatelyShiftedSolidIsWrongNotAmbiguous) {
+  // The "method" answers for a tetrahedron moved by 1e-3 of its size: the judge must call
+  // the mismatches wrong (a check that can fail), and agree with the unshifted truth.
+  std::mt19937_64 rng(6);
+  const PeerScene ps = random_peer_scene("tetrahedron", rng, 1, 2000);
+  Solid shifted = ps.scene.solids[0];
+  const EmbreePeer peer(ps.scene.solids[0]);
+  for (glm::dvec3& p : shifted.points) p += glm::dvec3(1e-3 * peer.mesh().diameter);
+  const auto truth = exact_intersect(ps.scene.solids[0], ps.segments);
+  const auto moved = exact_intersect(shifted, ps.segments);
+  long wrong = 0, wrong_truth = 0;
+  for (std::size_t i = 0; i < ps.segments.size(); ++i) {
+    const PeerAnswer base = peer.trace(ps.segments[i]);
+    wrong += judge(peer, base, moved[i], ps.segments[i], Method::Newton).verdict == PeerVerdict::Wrong;
+    wrong_truth += judge(peer, base, truth[i], ps.segments[i], Method::Newton).verdict == PeerVerdict::Wrong;
+  }
+  EXPECT_GT(wrong, 100);
+  EXPECT_EQ(wrong_truth, 0);
+}
+
+TEST(PeerJudge, ATouchEqualsAMissAndAStartInsideIsTIn0) {
+  std::mt19937_64 rng(7);
+  const PeerScene ps = random_peer_scene("parallelepiped", rng, 1, 1);
+  const EmbreePeer peer(ps.scene.solids[0]);
+  const glm::dvec3 lo = peer.mesh().lo, hi = peer.mesh().hi, c = 0.5 * (lo + hi);
+  const Segment inside{c, c + 1e-3 * (hi - lo)};
+  const Summary s = summarize(peer.trace(inside), inside, 1e-9);
+  ASSERT_TRUE(s.hit);
+  EXPECT_EQ(s.t_in, 0.0);
+  EXPECT_EQ(s.t_out, 1.0);
+  SegmentHit touch;  // a method that reports a zero-length contact where the peer misses
+  touch.hit = true, touch.t_in = touch.t_out = 0.5;
+  const Segment away{hi + (hi - lo), hi + 2.0 * (hi - lo)};
+  EXPECT_EQ(judge(peer, peer.trace(away), touch, away, Method::Newton).verdict, PeerVerdict::Agree);
+  SegmentHit none;  // and a miss for the segment wholly inside is wrong (a hole)
+  const PeerComparison c0 = judge(peer, peer.trace(inside), none, inside, Method::Newton);
+  EXPECT_EQ(c0.verdict, PeerVerdict::Wrong);
+  EXPECT_TRUE(c0.hole);
+}
+
+}  // namespace
+}  // namespace tpps::peer
