@@ -223,22 +223,27 @@ PeerAnswer EmbreePeer::trace(const Segment& s) const {
     events.push_back({t, denom > 0.0 ? +1 : -1});
   }
   std::sort(events.begin(), events.end(), [](const Event& x, const Event& y) { return x.t < y.t; });
-  // Same-kind runs at one t: a crossing through an edge or vertex shared by triangles.
+  // Crossings at one t (within the merge window) form a cluster: a crossing through an edge
+  // or vertex shared by triangles is reported by each of them. A cluster with more entries
+  // than exits enters, more exits leaves, as many of both touches (no change).
   const double merge = (1e-9 * scale + 2.0 * mesh_.chord_tolerance) / len;
-  std::vector<Event> merged;
-  for (const Event& e : events)
-    if (merged.empty() || merged.back().kind != e.kind || e.t - merged.back().t > merge) merged.push_back(e);
-  out.crossings = static_cast<int>(merged.size());
   bool inside = false;
   double start = 0.0;
   std::vector<std::pair<double, double>> all;
-  for (const Event& e : merged) {
-    if (e.kind < 0) {
+  for (std::size_t i = 0; i < events.size();) {
+    std::size_t j = i;
+    int net = 0;
+    while (j < events.size() && (j == i || events[j].t - events[j - 1].t <= merge)) net -= events[j++].kind;
+    const double t = events[i].t;
+    i = j;
+    if (net == 0) continue;
+    ++out.crossings;
+    if (net > 0) {
       if (inside) ++out.defects;
-      else inside = true, start = e.t;
+      else inside = true, start = t;
     } else {
       if (!inside) ++out.defects;
-      else inside = false, all.push_back({start, e.t});
+      else inside = false, all.push_back({start, t});
     }
   }
   if (inside) {

@@ -68,7 +68,11 @@ PeerComparison judge(const EmbreePeer& peer, const PeerAnswer& base, const Segme
   }
   if (c.peer.hit && c.method.hit)
     c.error = std::max(std::abs(c.peer.t_in - c.method.t_in), std::abs(c.peer.t_out - c.method.t_out)) * len;
-  if (same(c.peer, c.method, tau_t)) return c;
+  // A parity defect (a lone crossing within float32 reach of a vertex or edge): the peer
+  // cannot decide this segment, so only the perturbed answers count.
+  const bool undecided = base.defects > 0;
+  const bool agrees_base = same(c.peer, c.method, tau_t);
+  if (!undecided && agrees_base) return c;
   c.hole = c.peer.hit && !c.method.hit;
   c.spurious = !c.peer.hit && c.method.hit;
   c.depth_off = c.peer.hit && c.method.hit;
@@ -85,13 +89,18 @@ PeerComparison judge(const EmbreePeer& peer, const PeerAnswer& base, const Segme
   const glm::dvec3 n1 = glm::normalize(glm::cross(d, helper)), n2 = glm::cross(d, n1);
   const glm::dvec3 dp[8] = {n1, -n1, n2, -n2, n1, n2, d, -d};
   const double qs[8] = {1, 1, 1, 1, -1, -1, 1, 1};  // Q moves with P, or against it (tilt)
-  bool changed = false, envelope_hit = false, envelope_miss = !c.peer.hit;
-  double in_lo = c.peer.hit ? c.peer.t_in : INFINITY, in_hi = c.peer.hit ? c.peer.t_in : -INFINITY;
-  double out_lo = c.peer.hit ? c.peer.t_out : INFINITY, out_hi = c.peer.hit ? c.peer.t_out : -INFINITY;
-  envelope_hit = c.peer.hit;
+  const bool base_counts = !undecided;
+  bool changed = undecided, envelope_hit = base_counts && c.peer.hit, envelope_miss = base_counts && !c.peer.hit;
+  double in_lo = envelope_hit ? c.peer.t_in : INFINITY, in_hi = envelope_hit ? c.peer.t_in : -INFINITY;
+  double out_lo = envelope_hit ? c.peer.t_out : INFINITY, out_hi = envelope_hit ? c.peer.t_out : -INFINITY;
   for (int k = 0; k < 8; ++k) {
     const Segment ps{s.p + ep * dp[k], s.q + qs[k] * eq * dp[k]};
-    const Summary v = summarize(peer.trace(ps), ps, c.tau);
+    const PeerAnswer a = peer.trace(ps);
+    const Summary v = summarize(a, ps, c.tau);
+    if (a.defects > 0) {  // undecided too: no answer to add
+      changed = true;
+      continue;
+    }
     if (!same(v, c.peer, tau_t)) changed = true;
     if (!v.hit) {
       envelope_miss = true;
@@ -107,6 +116,10 @@ PeerComparison judge(const EmbreePeer& peer, const PeerAnswer& base, const Segme
   else
     explained = envelope_hit && c.method.t_in >= in_lo - tau_t && c.method.t_in <= in_hi + tau_t &&
                 c.method.t_out >= out_lo - tau_t && c.method.t_out <= out_hi + tau_t;
+  if (undecided && explained && agrees_base) {
+    c.hole = c.spurious = c.depth_off = false;  // the base was undecided; the perturbed ones confirm it
+    return c;
+  }
   c.verdict = changed && explained ? PeerVerdict::Ambiguous : PeerVerdict::Wrong;
   return c;
 }

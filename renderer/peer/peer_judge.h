@@ -15,6 +15,9 @@
 //   those perturbed answers (± τ). ε = perturb_ulps · 2⁻²³ · S_P (S_Q for Q; the same
 //   magnitudes as τ), and for tessellated solids at least twice the peer's chord tolerance
 //   (its own error). Every other mismatch is wrong: a hole, a spurious hit, or a depth error.
+// - A segment on which the peer itself found a parity defect (a lone crossing: the float32
+//   traversal passed within reach of a vertex or edge and reported one face of it) is
+//   undecided: it is judged by the perturbed answers alone (those without a defect).
 #include <string>
 #include <vector>
 

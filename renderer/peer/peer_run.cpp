@@ -5,6 +5,7 @@
 
 #include "renderer/accuracy/trace.h"
 #include "renderer/camera.h"
+#include "renderer/cpu_methods.h"
 #include "renderer/error.h"
 #include "renderer/reference/curved_reference.h"
 
@@ -99,7 +100,8 @@ SceneResult run_peer_scene(RenderDevice& device, const PeerScene& ps, const std:
         tally.holes += c.hole, tally.spurious += c.spurious, tally.depth += c.depth_off;
         tally.non_finite += c.non_finite;
         if (kept++ < keep_wrong) {
-          const SegmentHit ref = reference_intersect(ps.scene.solids[0], {rays[i]}, {.threads = 1})[0];
+          const SegmentHit ref = ps.faceted ? exact_intersect(ps.scene.solids[0], {rays[i]})[0]
+                                            : reference_intersect(ps.scene.solids[0], {rays[i]}, {.threads = 1})[0];
           out.wrong.push_back(
               {ps.family, to_string(m), ps.description, i < pixels.size(), rays[i], c, summarize(ref, rays[i], c.tau)});
         }

@@ -38,7 +38,7 @@ struct WrongCase {
   bool pixel = false;                 // a pixel ray (else a random segment)
   Segment segment;
   PeerComparison comparison;
-  Summary reference;  // the curvilinear reference's answer (renderer/reference), a second opinion
+  Summary reference;  // a second opinion: the exact oracle (faceted) or the curvilinear reference
 };
 
 struct SceneResult {

@@ -84,6 +84,7 @@ json curved(const char* const (&w)[3], std::mt19937_64& rng) {
 }
 
 json solid_of(const std::string& family, std::mt19937_64& rng) {
+  if (family == "vertex-graze") return preset("tetrahedron", rng);
   if (family == "tetrahedron" || family == "prism" || family == "pyramid" || family == "parallelepiped")
     return preset(family, rng);
   if (family == "hexahedron") {  // a unit brick with jittered corners: bilinear faces
@@ -135,7 +136,7 @@ const std::vector<std::string>& peer_families() {
   static const std::vector<std::string> f = {"tetrahedron",   "prism",          "pyramid",      "parallelepiped",
                                              "hexahedron",    "cylinder-sector", "sphere-shell", "sphere-sector",
                                              "annulus-sector", "thin",          "far",          "tiny",
-                                             "huge"};
+                                             "huge",          "vertex-graze"};
   return f;
 }
 
@@ -168,7 +169,18 @@ PeerScene random_peer_scene(const std::string& family, std::mt19937_64& rng, int
     cam.ortho_height = size * (0.8 + 0.7 * U(rng));
   }
   sc.image.width = sc.image.height = image;
+  const bool graze = family == "vertex-graze";
+  glm::dvec3 centroid(0.0);
+  for (const glm::dvec3& p : sc.solids[0].points) centroid += p / double(sc.solids[0].points.size());
   for (int i = 0; i < segments; ++i) {
+    if (graze && i % 2 == 0) {  // passing 1 to 4 float32 ulps outside a vertex, across it
+      const glm::dvec3 v = sc.solids[0].points[std::uniform_int_distribution<int>(0, 3)(rng)];
+      const glm::dvec3 o = glm::normalize(v - centroid), r = glm::normalize(glm::cross(o, unit(rng)));
+      const double mag = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z), 1e-30});
+      const glm::dvec3 x = v + (1.0 + 3.0 * U(rng)) * std::ldexp(mag, -23) * o;
+      out.segments.push_back({f32(x - size * r), f32(x + size * (0.2 + U(rng)) * r)});
+      continue;
+    }
     auto point = [&] {
       return centre + 0.8 * (hi - lo) * glm::dvec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5) * 2.0;
     };

@@ -1,7 +1,7 @@
 #pragma once
 // Seeded random scenes for the peer comparison: one solid from a family (presets with
 // random points, weight-defined curved, collapsed-pole, non-convex, thin, far from the
-// origin, tiny, huge), a random camera (api.md pixel rays) and random segments with
+// origin, tiny, huge, segments grazing a vertex by 1-4 float32 ulps), a random camera (api.md pixel rays) and random segments with
 // endpoints inside and outside. Every point is a float32 value, so the GPU and the peer see
 // the same solid.
 #include <random>

@@ -34,6 +34,8 @@ using Key = std::pair<std::string, Method>;
 // - march: t_out past the true exit on the non-convex / collapsed-pole solids.
 // - far (cylinder sector at ~1e4): newton, march, auto depth errors ~1e-3 on pixel rays
 //   (about one float32 ulp of the world coordinates, although the centre shift should remove it).
+// - vertex-graze: newton answers [0.61, 1] or [0, 0.49] for segments passing 1-4 float32 ulps
+//   outside a tetrahedron's vertex (the exact oracle: miss).
 // - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
 //   curved solid, and tiny solids (its absolute Δ = 1e-3).
 const std::map<Key, long>& recorded() {
@@ -65,7 +67,8 @@ const std::map<Key, long>& recorded() {
       {{"sphere-shell", Method::Newton}, 3},  // known failure, issue 15: holes 1 spurious 0 depth 2
       {{"sphere-shell", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"tetrahedron", Method::NewtonFd}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
-      {{"tiny", Method::NewtonFd}, 100},  // known failure, issue 15: holes 87 spurious 0 depth 13
+      {{"tiny", Method::NewtonFd}, 100},
+      {{"vertex-graze", Method::Newton}, 5},  // known failure, issue 15: holes 0 spurious 3 depth 2 (false t_in = 0 / t_out = 1)  // known failure, issue 15: holes 87 spurious 0 depth 13
   };
   return r;
 }
@@ -75,17 +78,19 @@ TEST(GpuVsPeer, RandomScenesOfEveryFamilyAndMethod) {
   const bool print = std::getenv("TPPS_PEER_WRONG") != nullptr;
   std::map<Key, MethodTally> tally;
   PeerStats peer;
+  long defects = 0;  // outside vertex-graze, where lone crossings are expected (peer_judge.h)
   for (const std::string& family : peer_families()) {
     const PeerScene ps = random_peer_scene(family, rng, 16, 48);
     const SceneResult r = run_peer_scene(device(), ps, peer_methods(ps.faceted), print ? 1000 : 0);
     peer.add(r.peer);
+    if (family != "vertex-graze") defects += r.peer.defects;
     for (const auto& [m, t] : r.methods) tally[{family, m}].add(t);
     for (const WrongCase& w : r.wrong) std::printf("%s\n", describe(w).c_str());
   }
   std::printf("peer: %ld scenes, %ld rays, %ld triangles, mesh %.2f s, BVH %.2f s, trace %.2f s, %ld unpolished\n",
               peer.scenes, peer.rays, peer.triangles, peer.mesh_seconds, peer.bvh_seconds, peer.trace_seconds,
               peer.unpolished);
-  EXPECT_EQ(peer.defects, 0);
+  EXPECT_EQ(defects, 0);
   for (const auto& [key, t] : tally) {
     const auto& [family, m] = key;
     SCOPED_TRACE(family + " / " + to_string(m));

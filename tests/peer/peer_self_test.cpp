@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/accuracy/trace.h"
+#include "renderer/camera.h"
 #include "renderer/cpu_methods.h"
 #include "renderer/peer/embree_peer.h"
 #include "renderer/peer/peer_judge.h"
@@ -112,6 +113,40 @@ TEST(PeerJudge, ATouchEqualsAMissAndAStartInsideIsTIn0) {
   const PeerComparison c0 = judge(peer, peer.trace(inside), none, inside, Method::Newton);
   EXPECT_EQ(c0.verdict, PeerVerdict::Wrong);
   EXPECT_TRUE(c0.hole);
+}
+
+}  // namespace
+}  // namespace tpps::peer
+
+namespace tpps::peer {
+namespace {
+
+TEST(EmbreePeer, NoParityDefectOnAnyFamily) {
+  // Entries and exits must alternate along every ray (pixel rays and segments of every
+  // family): two entries in a row would mean a crossing was lost or counted twice.
+  std::mt19937_64 rng(8);
+  for (const std::string& family : peer_families()) {
+    const PeerScene ps = random_peer_scene(family, rng, 16, 200);
+    const EmbreePeer peer(ps.scene.solids[0]);
+    const ResolvedCamera cam = resolve_camera(ps.scene);
+    std::vector<Segment> rays = ps.segments;
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) rays.push_back(float_rounded(pixel_segment(cam, x, y)));
+    int defects = 0;
+    for (const Segment& s : rays) {
+      const PeerAnswer a = peer.trace(s);
+      if (a.defects && defects < 3 && family != "vertex-graze")
+        ADD_FAILURE() << family << ": P=(" << s.p.x << ", " << s.p.y << ", " << s.p.z << ") Q=(" << s.q.x << ", "
+                      << s.q.y << ", " << s.q.z << ") crossings " << a.crossings;
+      defects += a.defects;
+    }
+    // Only rays within float32 reach of a vertex may leave a lone crossing (the judge then
+    // decides by the perturbed rays alone).
+    if (family == "vertex-graze")
+      EXPECT_LT(defects, 100) << family;
+    else
+      EXPECT_EQ(defects, 0) << family;
+  }
 }
 
 }  // namespace
