@@ -30,7 +30,7 @@ std::string fmt(const char* f, double v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"tpps_peer_bench: every GLSL method against the Embree peer on random scenes"};
-  int scenes = 520, image = 48, segments = 64;
+  int scenes = 518, image = 48, segments = 64;
   unsigned seed = 1;
   std::string output = "bench/results/peer.md";
   app.add_option("--scenes", scenes, "random scenes (families cycled)")->check(CLI::Range(1, 100000));
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   std::cerr << "tpps_peer_bench on " << device.renderer() << "\n";
   std::mt19937_64 rng(seed);
   const auto& families = peer_families();
-  std::map<Method, MethodTally> per_method;
+  std::map<Method, MethodTally> per_method, warm;  // warm: after the first cycle of families
   std::map<std::pair<std::string, Method>, MethodTally> per_family;
   std::map<std::string, PeerStats> peer_family;
   PeerStats peer;
@@ -56,7 +56,10 @@ int main(int argc, char** argv) {
     const SceneResult r = run_peer_scene(device, ps, peer_methods(ps.faceted), 2);
     peer.add(r.peer);
     peer_family[family].add(r.peer);
-    for (const auto& [m, t] : r.methods) per_method[m].add(t), per_family[{family, m}].add(t);
+    for (const auto& [m, t] : r.methods) {
+      per_method[m].add(t), per_family[{family, m}].add(t);
+      if (k >= static_cast<int>(families.size())) warm[m].add(t);
+    }
     for (const WrongCase& w : r.wrong) {
       auto& v = samples[{w.family, parse_method(w.method, "method")}];
       if (v.size() < 2) v.push_back(w);
@@ -84,15 +87,16 @@ int main(int argc, char** argv) {
      << "move by 8 float32 ulps (at least twice the chord error on tessellations) and the method's answer lies "
      << "within those perturbed answers; every other mismatch is *wrong*.\n\n"
      << "## Per method\n\n"
-     << "| method | rays | agree | ambiguous | wrong (holes / spurious / depth) | refused scenes | GPU s | GPU rays/s | max err/τ (agree) |\n"
+     << "| method | rays | agree | ambiguous | wrong (holes / spurious / depth) | refused scenes | GPU s | warm GPU rays/s | max err/τ (agree) |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [m, t] : per_method)
     md << "| " << to_string(m) << " | " << t.rays << " | " << t.agree << " | " << t.ambiguous << " | " << t.wrong
        << " (" << t.holes << " / " << t.spurious << " / " << t.depth << ") | " << t.refused_scenes << " | "
-       << fmt("%.1f", t.gpu_seconds) << " | " << fmt("%.3g", t.rays / std::max(t.gpu_seconds, 1e-9)) << " | "
+       << fmt("%.1f", t.gpu_seconds) << " | " << fmt("%.3g", warm[m].rays / std::max(warm[m].gpu_seconds, 1e-9)) << " | "
        << fmt("%.3g", t.max_error_over_tau) << " |\n";
-  md << "\nGPU time is the wall time of trace_pixels + trace_segments (llvmpipe, program compiles included; "
-     << "each family's program is compiled once per method).\n\n"
+  md << "\nGPU s: wall time of trace_pixels + trace_segments over all scenes (llvmpipe; program compiles "
+     << "included, once per family and method). Warm GPU rays/s: the scenes after the first cycle of families, "
+     << "every program compiled (still one draw per call: upload, trace, read-back).\n\n"
      << "## Wrong rays per family and method\n\n| family | method | rays | wrong (holes / spurious / depth) | ambiguous |\n|---|---|---:|---:|---:|\n";
   for (const auto& [key, t] : per_family)
     if (t.wrong > 0)

@@ -6,12 +6,22 @@
 
 namespace tpps {
 
-Segment float_rounded(const Segment& s) {
-  auto f = [](const glm::dvec3& v) {
-    return glm::dvec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
-  };
-  return {f(s.p), f(s.q)};
+namespace {
+// One coordinate through float32. `volatile` keeps the round trip: GCC 12.2 at -O2 (its SLP
+// vectorizer) turned glm::dvec3(float(v.x), float(v.y), float(v.z)) into a copy of some of
+// the coordinates, so "float-rounded" segments kept Q.y and Q.z in double
+// (tests/peer/peer_self_test.cpp FloatRounding checks every coordinate).
+double through_float(double x) {
+  volatile float f = static_cast<float>(x);
+  return f;
 }
+}  // namespace
+
+glm::dvec3 float_rounded(const glm::dvec3& v) {
+  return {through_float(v.x), through_float(v.y), through_float(v.z)};
+}
+
+Segment float_rounded(const Segment& s) { return {float_rounded(s.p), float_rounded(s.q)}; }
 
 std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<Solid>& solids,
                                        const std::vector<Segment>& segments, Method method,

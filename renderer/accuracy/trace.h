@@ -27,5 +27,7 @@ PixelTrace trace_pixels(RenderDevice& device, const Scene& scene, Method method)
 
 /// The segment as the GPU receives it: endpoints rounded to float.
 Segment float_rounded(const Segment& segment);
+/// A point rounded to float (each coordinate).
+glm::dvec3 float_rounded(const glm::dvec3& point);
 
 }  // namespace tpps

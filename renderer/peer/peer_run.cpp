@@ -76,7 +76,11 @@ SceneResult run_peer_scene(RenderDevice& device, const PeerScene& ps, const std:
     std::vector<SegmentHit> hits;
     t0 = Clock::now();
     try {
-      hits = trace_pixels(device, ps.scene, m).hits;
+      PixelTrace pt = trace_pixels(device, ps.scene, m);
+      for (std::size_t i = 0; i < pixels.size(); ++i)  // the peer must trace exactly the GPU's rays
+        if (pt.segments.size() != pixels.size() || pt.segments[i].p != pixels[i].p || pt.segments[i].q != pixels[i].q)
+          throw InternalError("peer: pixel rays differ from the GPU's");
+      hits = std::move(pt.hits);
       auto seg = trace_segments(device, ps.scene.solids, ps.segments, m, ps.scene.method_options);
       hits.insert(hits.end(), seg.begin(), seg.end());
     } catch (const UserError&) {

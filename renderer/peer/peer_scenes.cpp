@@ -6,6 +6,7 @@
 #include <glm/mat3x3.hpp>
 #include <nlohmann/json.hpp>
 
+#include "renderer/accuracy/trace.h"
 #include "renderer/error.h"
 #include "renderer/oracle/polytope.h"
 #include "renderer/scene_json.h"
@@ -16,7 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-glm::dvec3 f32(const glm::dvec3& v) { return glm::dvec3(float(v.x), float(v.y), float(v.z)); }
+glm::dvec3 f32(const glm::dvec3& v) { return float_rounded(v); }
 
 glm::dvec3 unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n;

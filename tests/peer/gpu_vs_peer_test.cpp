@@ -31,26 +31,22 @@ using Key = std::pair<std::string, Method>;
 //   (holes, peer [0, 1]); on the spherical-shell octant a pixel gets t_in = 0 with the eye
 //   outside; on the shell, sphere sector and annulus a false "ends inside" (t_out = 1) or a
 //   hole where the ray crosses a thin part.
-// - march: t_out past the true exit on the non-convex / collapsed-pole solids.
-// - far (cylinder sector at ~1e4): newton, march, auto depth errors ~1e-3 on pixel rays
-//   (about one float32 ulp of the world coordinates, although the centre shift should remove it).
+// - march: t_out past the true exit on the spherical shell and sphere sector (collapsed pole).
 // - vertex-graze: newton answers [0.61, 1] or [0, 0.49] for segments passing 1-4 float32 ulps
 //   outside a tetrahedron's vertex (the exact oracle: miss).
 // - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
 //   curved solid, and tiny solids (its absolute Δ = 1e-3).
 const std::map<Key, long>& recorded() {
   static const std::map<Key, long> r = {
-      {{"annulus-sector", Method::Auto}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
+      {{"annulus-sector", Method::Auto}, 2},  // known failure, issue 15: holes 0 spurious 0 depth 2
       {{"annulus-sector", Method::NewtonFd}, 16},  // known failure, issue 15: holes 16 spurious 0 depth 0
-      {{"annulus-sector", Method::Newton}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
-      {{"annulus-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"annulus-sector", Method::Newton}, 2},  // known failure, issue 15: holes 0 spurious 0 depth 2
       {{"cylinder-sector", Method::Auto}, 4},  // known failure, issue 15: holes 4 spurious 0 depth 0
-      {{"cylinder-sector", Method::NewtonFd}, 97},  // known failure, issue 15: holes 97 spurious 0 depth 0
+      {{"cylinder-sector", Method::NewtonFd}, 98},  // known failure, issue 15: holes 98 spurious 0 depth 0
       {{"cylinder-sector", Method::Newton}, 4},  // known failure, issue 15: holes 4 spurious 0 depth 0
-      {{"far", Method::Auto}, 13},  // known failure, issue 15: holes 3 spurious 0 depth 10
-      {{"far", Method::NewtonFd}, 42},  // known failure, issue 15: holes 42 spurious 0 depth 0
-      {{"far", Method::Newton}, 13},  // known failure, issue 15: holes 3 spurious 0 depth 10
-      {{"far", Method::March}, 10},  // known failure, issue 15: holes 0 spurious 0 depth 10
+      {{"far", Method::Auto}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
+      {{"far", Method::NewtonFd}, 43},  // known failure, issue 15: holes 43 spurious 0 depth 0
+      {{"far", Method::Newton}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
       {{"hexahedron", Method::NewtonFd}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
       {{"huge", Method::Auto}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
       {{"huge", Method::NewtonFd}, 38},  // known failure, issue 15: holes 38 spurious 0 depth 0
@@ -67,8 +63,8 @@ const std::map<Key, long>& recorded() {
       {{"sphere-shell", Method::Newton}, 3},  // known failure, issue 15: holes 1 spurious 0 depth 2
       {{"sphere-shell", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"tetrahedron", Method::NewtonFd}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
-      {{"tiny", Method::NewtonFd}, 100},
-      {{"vertex-graze", Method::Newton}, 5},  // known failure, issue 15: holes 0 spurious 3 depth 2 (false t_in = 0 / t_out = 1)  // known failure, issue 15: holes 87 spurious 0 depth 13
+      {{"tiny", Method::NewtonFd}, 100},  // known failure, issue 15: holes 87 spurious 0 depth 13
+      {{"vertex-graze", Method::Newton}, 5},  // known failure, issue 15: holes 0 spurious 3 depth 2
   };
   return r;
 }

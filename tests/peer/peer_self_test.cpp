@@ -1,6 +1,7 @@
 // The peer itself: against the exact oracle on faceted solids (segments that start inside
 // included), against the curvilinear reference on curved ones, and the judge on a broken
 // input (a deliberately shifted solid must come out wrong, not ambiguous).
+#include <cmath>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -37,6 +38,26 @@ long expect_matches(const PeerScene& ps, const std::vector<SegmentHit>& ref, dou
   }
   EXPECT_GT(hits, compared / 20) << ps.family;
   return starts_inside;
+}
+
+// True when x has at most 24 significant bits (no float conversion: the compiler cannot fold it).
+bool is_float(double x) {
+  int e;
+  const double m = std::ldexp(std::frexp(x, &e), 24);
+  return m == std::trunc(m);
+}
+
+TEST(FloatRounding, EveryCoordinateOfASegmentIsAFloat) {
+  // The peer traces the segments the GPU receives; GCC 12.2 -O2 once left Q.y, Q.z unrounded.
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-2e4, 2e4);
+  for (int i = 0; i < 1000; ++i) {
+    const Segment s = float_rounded(Segment{{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}});
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_TRUE(is_float(s.p[k])) << s.p[k];
+      EXPECT_TRUE(is_float(s.q[k])) << s.q[k];
+    }
+  }
 }
 
 TEST(EmbreePeer, AgreesWithTheExactOracleOnFacetedSolids) {
