@@ -4,6 +4,7 @@
 
 #include "renderer/error.h"
 #include "renderer/json_fields.h"
+#include "renderer/request_fields.h"
 #include "renderer/scene.h"
 
 namespace tpps {
@@ -11,24 +12,15 @@ namespace tpps {
 using namespace json_fields;
 
 namespace {
-const std::vector<std::string> kPngNames = {"fast", "small"};
-const std::vector<std::string> kExrNames = {"none", "rle", "zips", "zip", "piz"};
-
 std::string listed(const std::vector<std::string>& names, const char* quote = "\"") {
   std::string out;
   for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + std::string(quote) + names[i] + quote;
   return out;
 }
 
-// The index of `value` (a string) in `names`, or a UserError naming `path` with a suggestion.
-std::size_t one_of(const nlohmann::json& value, const std::string& path, const std::vector<std::string>& names) {
-  const std::string s = string(value, path);
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == s) return i;
-  const std::string hint = nearest(s, names);
-  throw UserError(path, "unknown value \"" + s + "\"" + (hint.empty() ? "" : "; did you mean \"" + hint + "\"?") +
-                            " (expected one of " + listed(names) + ")");
-}
+// The compression names, from the field table (request_fields.cpp), in enum order.
+const fields::Field& png_field() { return request_fields::image().field("png_compression"); }
+const fields::Field& exr_field() { return request_fields::image().field("exr_compression"); }
 }  // namespace
 
 const std::vector<std::string>& image_channel_names() {
@@ -36,8 +28,8 @@ const std::vector<std::string>& image_channel_names() {
   return names;
 }
 
-std::string to_string(PngCompression c) { return kPngNames[static_cast<std::size_t>(c)]; }
-std::string to_string(ExrCompression c) { return kExrNames[static_cast<std::size_t>(c)]; }
+std::string to_string(PngCompression c) { return png_field().choices[static_cast<std::size_t>(c)]; }
+std::string to_string(ExrCompression c) { return exr_field().choices[static_cast<std::size_t>(c)]; }
 
 unsigned parse_image_channels(const nlohmann::json& value, const std::string& path) {
   if (!value.is_array())
@@ -64,11 +56,11 @@ unsigned parse_image_channels(const nlohmann::json& value, const std::string& pa
 }
 
 PngCompression parse_png_compression(const nlohmann::json& value, const std::string& path) {
-  return static_cast<PngCompression>(one_of(value, path, kPngNames));
+  return static_cast<PngCompression>(fields::choice_of(png_field(), value, path));
 }
 
 ExrCompression parse_exr_compression(const nlohmann::json& value, const std::string& path) {
-  return static_cast<ExrCompression>(one_of(value, path, kExrNames));
+  return static_cast<ExrCompression>(fields::choice_of(exr_field(), value, path));
 }
 
 void parse_image_output(const nlohmann::json& value, const std::string& path, ImageOptions& image) {

@@ -61,12 +61,16 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
 
 void require_object(const json& value, const std::string& path,
                     std::initializer_list<std::string_view> allowed) {
+  require_object(value, path, std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void require_object(const json& value, const std::string& path, const std::vector<std::string>& allowed) {
   if (!value.is_object()) throw UserError(path, "expected an object, got " + describe(value));
   for (const auto& [key, unused] : value.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string hint = nearest(key, allowed);
     std::string known;
-    for (std::string_view a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
+    for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
     throw UserError(join(path, key), "unknown field" +
                                          (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
                                          " (known fields: " + known + ")");

@@ -25,6 +25,7 @@ std::string describe(const json& value);
 /// "did you mean" suggestion when one allowed key is close.
 void require_object(const json& value, const std::string& path,
                     std::initializer_list<std::string_view> allowed);
+void require_object(const json& value, const std::string& path, const std::vector<std::string>& allowed);
 
 /// A finite number in [lo, hi].
 double number(const json& value, const std::string& path, double lo, double hi);

@@ -10,6 +10,7 @@
 
 #include "renderer/error.h"
 #include "renderer/json_fields.h"
+#include "renderer/request_fields.h"
 #include "renderer/reference/reference_detail.h"
 #include "renderer/scene_json.h"
 
@@ -20,10 +21,10 @@ using reference::detail::face_axes;
 using reference::detail::SolidEval;
 
 MeshFormat parse_mesh_format(const std::string& name, const std::string& path) {
-  if (name == "stl") return MeshFormat::Stl;
-  if (name == "obj") return MeshFormat::Obj;
-  if (name == "ply") return MeshFormat::Ply;
-  throw UserError(path, "unknown mesh format '" + name + "' (expected stl, obj or ply)");
+  const std::vector<std::string>& names = request_fields::mesh_options().field("format").choices;  // enum order
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<MeshFormat>(i);
+  throw UserError(path, "unknown mesh format '" + name + "' (expected " + fields::listed(names) + ")");
 }
 
 std::string to_string(MeshFormat f) { return f == MeshFormat::Stl ? "stl" : f == MeshFormat::Obj ? "obj" : "ply"; }
@@ -35,11 +36,9 @@ const char* mesh_content_type(MeshFormat f) {
 MeshOptions parse_mesh_options(const json& value) {
   MeshOptions o;
   if (value.is_null()) return o;
-  json_fields::require_object(value, "mesh", {"tolerance", "format"});
-  if (value.contains("tolerance")) {
-    o.tolerance = json_fields::number(value["tolerance"], "mesh.tolerance", 0.0, json_fields::kMaxCoordinate);
-    if (!(o.tolerance > 0.0)) throw UserError("mesh.tolerance", "expected a number > 0");
-  }
+  const fields::ObjectSpec& t = request_fields::mesh_options();
+  fields::check_object(t, value, "mesh");
+  if (value.contains("tolerance")) o.tolerance = fields::read_number(t, value, "mesh", "tolerance");  // > 0
   if (value.contains("format")) {
     o.format = parse_mesh_format(json_fields::string(value["format"], "mesh.format"), "mesh.format");
     o.has_format = true;
@@ -52,6 +51,8 @@ Scene parse_mesh_request(const json& request, MeshOptions& options) {
   json scene = request;
   json mesh;
   if (auto it = scene.find("mesh"); it != scene.end()) {
+    // Present means an object: "mesh": null is not the same as no "mesh" (the schema agrees).
+    if (!it->is_object()) throw UserError("mesh", "expected an object, got " + json_fields::describe(*it));
     mesh = *it;
     scene.erase(it);
   }

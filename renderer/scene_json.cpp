@@ -6,12 +6,20 @@
 #include "renderer/error.h"
 #include "renderer/json_fields.h"
 #include "renderer/presets.h"
+#include "renderer/request_fields.h"
 #include "renderer/solid_checks.h"
 
 namespace tpps {
 
 using nlohmann::json;
 using namespace json_fields;
+using fields::check_object;
+using fields::read_choice;
+using fields::read_integer;
+using fields::read_number;
+using fields::read_vec3;
+using fields::read_vec4;
+namespace table = request_fields;
 
 std::string to_string(ImageFormat format) { return format == ImageFormat::Png ? "png" : "exr"; }
 
@@ -51,16 +59,17 @@ expr::NodePtr parse_weight(const json& value, const std::string& path) {
 }
 
 void read_points(const json& value, const std::string& path, Solid& solid) {
+  const fields::Field& f = table::solid().field("points");
   if (!value.is_object()) throw UserError(path, "expected an object of named points, got " + describe(value));
-  if (value.size() > static_cast<std::size_t>(kMaxPointsPerSolid))
+  if (value.size() > f.max_items)
     throw UserError(path, "too many points: " + std::to_string(value.size()) + " (at most " +
-                              std::to_string(kMaxPointsPerSolid) + ")");
-  static const std::regex name_re("[A-Za-z_][A-Za-z0-9_]{0,31}");
+                              std::to_string(f.max_items) + ")");
+  static const std::regex name_re(f.key_pattern);
   for (const auto& [name, point] : value.items()) {
     if (!std::regex_match(name, name_re))
       throw UserError(join(path, name), "point names are identifiers (letters, digits, _; at most 32 characters)");
     solid.point_names.push_back(name);
-    solid.points.push_back(vec3(point, join(path, name), -kMaxCoordinate, kMaxCoordinate));
+    solid.points.push_back(vec3(point, join(path, name), f.item->minimum, f.item->maximum));
   }
 }
 
@@ -68,15 +77,15 @@ void read_preset_solid(const json& value, const std::string& path, Solid& solid)
   solid.preset = string(value["preset"], join(path, "preset"));
   const Preset* preset = find_preset(solid.preset);
   if (!preset) {
-    std::string hint = nearest(solid.preset, {"tetrahedron", "prism", "pyramid", "parallelepiped", "hexahedron"});
-    throw UserError(join(path, "preset"),
-                    "unknown preset '" + solid.preset + "'" +
-                        (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                        " (presets: tetrahedron, prism, pyramid, parallelepiped, hexahedron)");
+    const std::vector<std::string>& names = table::solid().field("preset").choices;
+    std::string hint = nearest(solid.preset, names);
+    std::string all;
+    for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+    throw UserError(join(path, "preset"), "unknown preset '" + solid.preset + "'" +
+                                              (hint.empty() ? "" : "; did you mean '" + hint + "'?") + " (presets: " +
+                                              all + ")");
   }
-  if (value.contains("weights"))
-    throw UserError(join(path, "weights"), "not allowed with a preset (a preset defines its weights)");
-  if (!value.contains("points")) throw UserError(join(path, "points"), "required field is missing");
+  const fields::Field& point = *table::solid().field("points").item;
   const json& points = value["points"];
   const std::string ppath = join(path, "points");
   if (!points.is_object()) throw UserError(ppath, "expected an object {\"A\": [x,y,z], ...}, got " + describe(points));
@@ -84,7 +93,7 @@ void read_preset_solid(const json& value, const std::string& path, Solid& solid)
     const std::string& name = preset->point_names[i];
     if (!points.contains(name)) throw UserError(join(ppath, name), "required point is missing");
     solid.point_names.push_back(name);
-    solid.points.push_back(vec3(points[name], join(ppath, name), -kMaxCoordinate, kMaxCoordinate));
+    solid.points.push_back(vec3(points[name], join(ppath, name), point.minimum, point.maximum));
     solid.weights.push_back(expr::parse(preset->weights[i]));
   }
   for (const auto& [name, unused] : points.items())
@@ -97,9 +106,6 @@ void read_preset_solid(const json& value, const std::string& path, Solid& solid)
 }
 
 void read_weights_solid(const json& value, const std::string& path, Solid& solid) {
-  if (!value.contains("points")) throw UserError(join(path, "points"), "required field is missing");
-  if (!value.contains("weights"))
-    throw UserError(join(path, "weights"), "required field is missing (or give a \"preset\")");
   read_points(value["points"], join(path, "points"), solid);
   const json& weights = value["weights"];
   const std::string wpath = join(path, "weights");
@@ -144,14 +150,13 @@ void check_expression_budget(const json& solids, const std::string& path) {
 }  // namespace
 
 Solid parse_solid(const json& value, const std::string& path, std::size_t index) {
-  require_object(value, path, {"preset", "points", "weights", "color"});
+  check_object(table::solid(), value, path);  // keys; points; preset or weights
   Solid solid;
   if (value.contains("preset"))
     read_preset_solid(value, path, solid);
   else
     read_weights_solid(value, path, solid);
-  solid.color = value.contains("color") ? vec3(value["color"], join(path, "color"), 0.0, 1.0)
-                                        : default_color(index);
+  solid.color = value.contains("color") ? read_vec3(table::solid(), value, path, "color") : default_color(index);
   check_points_span_3d(solid, path);
   if (solid.preset.empty()) check_weights_sum_to_one(solid, path);
   return solid;
@@ -160,20 +165,14 @@ Solid parse_solid(const json& value, const std::string& path, std::size_t index)
 namespace {
 
 MethodOptions parse_method_options(const json& value, const std::string& path) {
-  require_object(value, path, {"delta", "max_iterations", "steps", "tessellation", "precision"});
+  const fields::ObjectSpec& t = table::method_options();
+  check_object(t, value, path);
   MethodOptions o;
-  if (value.contains("delta")) o.delta = number(value["delta"], join(path, "delta"), 1e-12, 0.5);
-  if (value.contains("max_iterations"))
-    o.max_iterations = static_cast<int>(integer(value["max_iterations"], join(path, "max_iterations"), 1, kMaxIterations));
-  if (value.contains("steps")) o.steps = static_cast<int>(integer(value["steps"], join(path, "steps"), 2, 4096));
-  if (value.contains("tessellation"))
-    o.tessellation = static_cast<int>(integer(value["tessellation"], join(path, "tessellation"), 1, kMaxTessellation));
-  if (value.contains("precision")) {
-    const std::string p = string(value["precision"], join(path, "precision"));
-    if (p != "float" && p != "double")
-      throw UserError(join(path, "precision"), "expected \"float\" or \"double\", got \"" + p + "\"");
-    o.double_precision = p == "double";
-  }
+  if (value.contains("delta")) o.delta = read_number(t, value, path, "delta");
+  if (value.contains("max_iterations")) o.max_iterations = static_cast<int>(read_integer(t, value, path, "max_iterations"));
+  if (value.contains("steps")) o.steps = static_cast<int>(read_integer(t, value, path, "steps"));
+  if (value.contains("tessellation")) o.tessellation = static_cast<int>(read_integer(t, value, path, "tessellation"));
+  if (value.contains("precision")) o.double_precision = t.field("precision").choices[read_choice(t, value, path, "precision")] == "double";
   return o;
 }
 
@@ -191,65 +190,46 @@ void check_tessellate_options(const Scene& scene) {
 }
 
 CameraRequest parse_camera(const json& value, const std::string& path) {
-  require_object(value, path, {"orbit", "eye", "target", "up", "fov_y_deg", "far", "projection", "height"});
+  const fields::ObjectSpec& t = table::camera();
+  check_object(t, value, path);  // keys; orbit or eye; up with eye; height with orthographic
   CameraRequest c;
-  if (value.contains("orbit") && value.contains("eye"))
-    throw UserError(join(path, "eye"), "give either \"orbit\" or \"eye\", not both");
   if (value.contains("orbit")) {
     const json& o = value["orbit"];
     const std::string opath = join(path, "orbit");
-    require_object(o, opath, {"theta", "phi", "radius"});
-    if (o.contains("theta")) c.theta = number(o["theta"], join(opath, "theta"), -1e6, 1e6);
-    if (o.contains("phi")) c.phi = number(o["phi"], join(opath, "phi"), -1e6, 1e6);
-    if (o.contains("radius")) c.radius = number(o["radius"], join(opath, "radius"), 1e-12, kMaxCoordinate);
+    check_object(table::orbit(), o, opath);
+    if (o.contains("theta")) c.theta = read_number(table::orbit(), o, opath, "theta");
+    if (o.contains("phi")) c.phi = read_number(table::orbit(), o, opath, "phi");
+    if (o.contains("radius")) c.radius = read_number(table::orbit(), o, opath, "radius");
   }
   if (value.contains("eye")) {
     c.has_eye = true;
-    c.eye = vec3(value["eye"], join(path, "eye"), -kMaxCoordinate, kMaxCoordinate);
+    c.eye = read_vec3(t, value, path, "eye");
   }
   if (value.contains("up")) {
-    if (!c.has_eye) throw UserError(join(path, "up"), "only used with \"eye\" (the orbit camera's up is +y)");
-    c.up = vec3(value["up"], join(path, "up"), -kMaxCoordinate, kMaxCoordinate);
+    c.up = read_vec3(t, value, path, "up");
     if (glm::dvec3 u = c.up; u.x == 0 && u.y == 0 && u.z == 0) throw UserError(join(path, "up"), "must not be the zero vector");
   }
-  if (value.contains("target")) c.target = vec3(value["target"], join(path, "target"), -kMaxCoordinate, kMaxCoordinate);
-  if (value.contains("fov_y_deg")) c.fov_y_deg = number(value["fov_y_deg"], join(path, "fov_y_deg"), 0.01, 179.0);
-  if (value.contains("far")) c.far = number(value["far"], join(path, "far"), 1e-9, kMaxCoordinate);
-  if (value.contains("projection")) {
-    std::string p = string(value["projection"], join(path, "projection"));
-    if (p == "perspective") c.projection = Projection::Perspective;
-    else if (p == "orthographic") c.projection = Projection::Orthographic;
-    else throw UserError(join(path, "projection"), "expected \"perspective\" or \"orthographic\", got \"" + p + "\"");
-  }
-  if (value.contains("height")) {
-    if (c.projection != Projection::Orthographic)
-      throw UserError(join(path, "height"), "only used with \"projection\": \"orthographic\"");
-    c.ortho_height = number(value["height"], join(path, "height"), 1e-12, kMaxCoordinate);
-  }
+  if (value.contains("target")) c.target = read_vec3(t, value, path, "target");
+  if (value.contains("fov_y_deg")) c.fov_y_deg = read_number(t, value, path, "fov_y_deg");
+  if (value.contains("far")) c.far = read_number(t, value, path, "far");
+  if (value.contains("projection"))
+    c.projection = read_choice(t, value, path, "projection") == 0 ? Projection::Perspective : Projection::Orthographic;
+  if (value.contains("height")) c.ortho_height = read_number(t, value, path, "height");
   return c;
 }
 
 ImageOptions parse_image(const json& value, const std::string& path) {
-  require_object(value, path, {"width", "height", "format", "background", "samples", "channels", "png_compression",
-                               "exr_compression"});
+  const fields::ObjectSpec& t = table::image();
+  check_object(t, value, path);
   ImageOptions im;
-  if (value.contains("width")) im.width = static_cast<int>(integer(value["width"], join(path, "width"), 1, kMaxImageSide));
-  if (value.contains("height")) im.height = static_cast<int>(integer(value["height"], join(path, "height"), 1, kMaxImageSide));
+  if (value.contains("width")) im.width = static_cast<int>(read_integer(t, value, path, "width"));
+  if (value.contains("height")) im.height = static_cast<int>(read_integer(t, value, path, "height"));
   if (static_cast<long long>(im.width) * im.height > kMaxPixels)
     throw UserError(join(path, "width"), std::to_string(im.width) + "x" + std::to_string(im.height) +
                                              " exceeds the limit of " + std::to_string(kMaxPixels) + " pixels");
-  if (value.contains("format")) {
-    std::string f = string(value["format"], join(path, "format"));
-    if (f == "png") im.format = ImageFormat::Png;
-    else if (f == "exr") im.format = ImageFormat::Exr;
-    else throw UserError(join(path, "format"), "expected \"png\" or \"exr\", got \"" + f + "\"");
-  }
-  if (value.contains("samples")) {
-    im.samples = static_cast<int>(integer(value["samples"], join(path, "samples"), 1, 16));
-    if (im.samples != 1 && im.samples != 4 && im.samples != 9 && im.samples != 16)
-      throw UserError(join(path, "samples"), "expected 1, 4, 9 or 16 (an n x n grid), got " + std::to_string(im.samples));
-  }
-  if (value.contains("background")) im.background = vec4(value["background"], join(path, "background"), 0.0, 1.0);
+  if (value.contains("format")) im.format = read_choice(t, value, path, "format") == 0 ? ImageFormat::Png : ImageFormat::Exr;
+  if (value.contains("samples")) im.samples = static_cast<int>(read_integer(t, value, path, "samples"));
+  if (value.contains("background")) im.background = read_vec4(t, value, path, "background");
   parse_image_output(value, path, im);
   return im;
 }
@@ -257,24 +237,26 @@ ImageOptions parse_image(const json& value, const std::string& path) {
 }  // namespace
 
 GoldenThresholds parse_golden_thresholds(const json& value, const std::string& path) {
-  require_object(value, path, {"fail", "failpercent", "hardfail"});
+  const fields::ObjectSpec& spec = table::golden();
+  check_object(spec, value, path);
   GoldenThresholds t;
-  if (value.contains("fail")) t.fail = number(value["fail"], join(path, "fail"), 0.0, 1e300);
-  if (value.contains("failpercent")) t.failpercent = number(value["failpercent"], join(path, "failpercent"), 0.0, 100.0);
-  if (value.contains("hardfail")) t.hardfail = number(value["hardfail"], join(path, "hardfail"), 0.0, 1e300);
+  if (value.contains("fail")) t.fail = read_number(spec, value, path, "fail");
+  if (value.contains("failpercent")) t.failpercent = read_number(spec, value, path, "failpercent");
+  if (value.contains("hardfail")) t.hardfail = read_number(spec, value, path, "hardfail");
   return t;
 }
 
 Scene parse_scene(const json& request) {
   // "golden" holds `tpps golden` thresholds; renders ignore it (so golden scenes render as is).
-  require_object(request, "", {"solids", "camera", "image", "method", "method_options", "light", "golden"});
+  check_object(table::scene(), request, "");  // keys; solids required
   if (request.contains("golden")) parse_golden_thresholds(request["golden"], "golden");
   Scene scene;
-  if (!request.contains("solids")) throw UserError("solids", "required field is missing");
   const json& solids = request["solids"];
+  const fields::Field& count = table::scene().field("solids");
   if (!solids.is_array()) throw UserError("solids", "expected an array of solids, got " + describe(solids));
-  if (solids.empty() || solids.size() > static_cast<std::size_t>(kMaxSolids))
-    throw UserError("solids", "expected 1 to " + std::to_string(kMaxSolids) + " solids, got " + std::to_string(solids.size()));
+  if (solids.size() < count.min_items || solids.size() > count.max_items)
+    throw UserError("solids", "expected " + std::to_string(count.min_items) + " to " + std::to_string(count.max_items) +
+                                  " solids, got " + std::to_string(solids.size()));
   check_expression_budget(solids, "solids");
   for (std::size_t i = 0; i < solids.size(); ++i) scene.solids.push_back(parse_solid(solids[i], join("solids", i), i));
   check_scene_cost(scene.solids, "solids");  // each solid is within its limit; together too
@@ -284,9 +266,9 @@ Scene parse_scene(const json& request) {
   if (request.contains("method_options")) scene.method_options = parse_method_options(request["method_options"], "method_options");
   check_tessellate_options(scene);
   if (request.contains("light")) {
-    require_object(request["light"], "light", {"direction"});
+    check_object(table::light(), request["light"], "light");
     if (request["light"].contains("direction")) {
-      glm::dvec3 d = vec3(request["light"]["direction"], "light.direction", -kMaxCoordinate, kMaxCoordinate);
+      glm::dvec3 d = read_vec3(table::light(), request["light"], "light", "direction");
       if (d.x == 0 && d.y == 0 && d.z == 0) throw UserError("light.direction", "must not be the zero vector");
       scene.light.direction = d;
     }
@@ -295,22 +277,22 @@ Scene parse_scene(const json& request) {
 }
 
 IntersectRequest parse_intersect_request(const json& request) {
-  require_object(request, "", {"solid", "segments", "method", "method_options"});
+  check_object(table::intersect(), request, "");  // keys; solid and segments required
   IntersectRequest r;
-  if (!request.contains("solid")) throw UserError("solid", "required field is missing");
   check_expression_budget(json::array({request["solid"]}), "solid");
   r.solid = parse_solid(request["solid"], "solid", 0);
-  if (!request.contains("segments")) throw UserError("segments", "required field is missing");
   const json& segs = request["segments"];
+  const fields::Field& count = table::intersect().field("segments");
+  const fields::Field& end = *count.item->item;  // P or Q
   if (!segs.is_array()) throw UserError("segments", "expected an array of [[Px,Py,Pz],[Qx,Qy,Qz]], got " + describe(segs));
-  if (segs.empty() || segs.size() > kMaxSegments)
-    throw UserError("segments", "expected 1 to " + std::to_string(kMaxSegments) + " segments, got " + std::to_string(segs.size()));
+  if (segs.size() < count.min_items || segs.size() > count.max_items)
+    throw UserError("segments", "expected " + std::to_string(count.min_items) + " to " + std::to_string(count.max_items) +
+                                    " segments, got " + std::to_string(segs.size()));
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const std::string path = join("segments", i);
     if (!segs[i].is_array() || segs[i].size() != 2)
       throw UserError(path, "expected [[Px,Py,Pz],[Qx,Qy,Qz]]");
-    Segment s{vec3(segs[i][0], join(path, 0), -kMaxCoordinate, kMaxCoordinate),
-              vec3(segs[i][1], join(path, 1), -kMaxCoordinate, kMaxCoordinate)};
+    Segment s{vec3(segs[i][0], join(path, 0), end.minimum, end.maximum), vec3(segs[i][1], join(path, 1), end.minimum, end.maximum)};
     if (s.p == s.q) throw UserError(path, "P and Q are the same point: a segment needs length");
     r.segments.push_back(s);
   }

@@ -1,5 +1,6 @@
 #include "server/http_server.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -36,7 +37,11 @@ HttpError library_error(const ServerOptions& o, int status) {
   switch (status) {
     case 404: return {404, "not_found", "no such endpoint (see GET / and api.md)", ""};
     case 413: return {413, "payload_too_large", "request body exceeds " + std::to_string(o.max_body) + " bytes (--max-body)", ""};
-    case 414: return {414, "uri_too_long", "request URI too long", ""};
+    case 414:
+      return {414, "uri_too_long",
+              "request URI over 8192 bytes (GET /v1/render?scene= takes at most " + std::to_string(kMaxSceneParameter) +
+                  " characters; POST larger scenes)",
+              ""};
     case 400: return {400, "bad_request", "malformed HTTP request", ""};
     default: return {status, "http_" + std::to_string(status), "HTTP error " + std::to_string(status), ""};
   }
@@ -173,11 +178,6 @@ void HttpServer::install_routes() {
         }
         run_route(route, *s, whole, res);
       });
-      // A GET on a POST endpoint: say which method it takes instead of 404.
-      http_.Get(route.path, [](const httplib::Request&, httplib::Response& res) {
-        res.set_header("Allow", "POST");
-        send_error(res, {405, "method_not_allowed", "this endpoint takes POST with a JSON body", ""});
-      });
     } else {
       http_.Get(route.path, [s, &route](const httplib::Request& req, httplib::Response& res) { run_route(route, *s, req, res); });
     }
@@ -196,6 +196,15 @@ void HttpServer::install_routes() {
       return httplib::Server::HandlerResponse::Handled;
     }
     if (unread_body(req)) res.set_header("Connection", "close");
+    // A method the path does not take (PUT, DELETE, PATCH, TRACE, a GET on a POST-only
+    // route, ...): 405 with Allow (RFC 9110 section 15.5.6), before any body is read.
+    const std::string allow = allowed_methods(req.path);
+    if (!allow.empty() && req.method != "OPTIONS" && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos) {
+      res.set_header("Allow", allow);
+      res.set_header("Connection", "close");  // a body, if any, is never read
+      send_error(res, {405, "method_not_allowed", req.method + " is not allowed here (Allow: " + allow + ")", ""});
+      return httplib::Server::HandlerResponse::Handled;
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   http_.set_error_handler(httplib::Server::HandlerWithResponse(
@@ -230,7 +239,8 @@ void HttpServer::install_routes() {
   // Preflight (and plain OPTIONS): what may be sent from where.
   http_.Options(".*", [o](const httplib::Request& req, httplib::Response& res) {
     res.status = 204;
-    res.set_header("Allow", "GET, POST, OPTIONS");
+    const std::string allow = allowed_methods(req.path);
+    res.set_header("Allow", allow.empty() ? "GET, HEAD, POST, OPTIONS" : allow);
     if (cors_origin_for(req, *o).empty()) return;
     res.set_header("Access-Control-Allow-Methods", "GET, POST, OPTIONS");
     res.set_header("Access-Control-Allow-Headers",

@@ -19,9 +19,11 @@ using nlohmann::json;
 const std::vector<Route>& routes() {
   static const std::vector<Route> table = {
       {"POST", "/v1/render", "render", handlers::render},
+      {"GET", "/v1/render", "render", handlers::render_get},
       {"POST", "/v1/intersect", "intersect", handlers::intersect},
       {"POST", "/v1/mesh", "mesh", handlers::mesh},
       {"GET", "/v1/presets", "presets", handlers::presets},
+      {"GET", "/v1/openapi.json", "openapi", handlers::openapi},
       {"GET", "/healthz", "healthz", handlers::healthz},
       {"GET", "/livez", "livez", handlers::livez},
       {"GET", "/readyz", "readyz", handlers::readyz},
@@ -32,14 +34,30 @@ const std::vector<Route>& routes() {
   return table;
 }
 
-std::string route_name(const std::string& method, const std::string& path) {
+namespace {
+const std::vector<std::regex>& route_patterns() {
   static const std::vector<std::regex> patterns = [] {
     std::vector<std::regex> r;
     for (const Route& route : routes()) r.emplace_back(route.path);
     return r;
   }();
+  return patterns;
+}
+}  // namespace
+
+std::string allowed_methods(const std::string& path) {
+  bool get = false, post = false;
+  for (std::size_t i = 0; i < routes().size(); ++i) {
+    if (!std::regex_match(path, route_patterns()[i])) continue;
+    (std::string(routes()[i].method) == "GET" ? get : post) = true;
+  }
+  if (!get && !post) return "";
+  return std::string(get ? "GET, HEAD, " : "") + (post ? "POST, " : "") + "OPTIONS";
+}
+
+std::string route_name(const std::string& method, const std::string& path) {
   for (std::size_t i = 0; i < routes().size(); ++i)
-    if (std::regex_match(path, patterns[i])) return routes()[i].name;
+    if (std::regex_match(path, route_patterns()[i])) return routes()[i].name;
   (void)method;
   return "other";
 }
@@ -57,6 +75,7 @@ const char* status_title(int status) {
     case 406: return "Not Acceptable";
     case 408: return "Request Timeout";
     case 411: return "Length Required";
+    case 412: return "Precondition Failed";
     case 413: return "Content Too Large";
     case 414: return "URI Too Long";
     case 415: return "Unsupported Media Type";
@@ -127,6 +146,7 @@ void send_error(httplib::Response& res, const HttpError& e) {
                {"path", e.path},
                {"error", {{"code", e.code}, {"message", e.message}, {"path", e.path}}}};
   if (!e.pointer.empty()) body["pointer"] = e.pointer;
+  if (!e.available.empty()) body["available"] = e.available;
   if (!current_request_id().empty()) body["request_id"] = current_request_id();
   // Messages may quote client bytes (a header value): never let invalid UTF-8 turn an
   // error answer into an exception.

@@ -21,8 +21,16 @@ struct Route {
   Handler handler;
 };
 
+/// The longest ?scene= of GET /v1/render (base64url characters; about 4.5 KiB of JSON):
+/// the request line stays under httplib's 8 KiB URI limit, so the answer names the field.
+inline constexpr std::size_t kMaxSceneParameter = 6144;
+
 /// Every route of the service.
 const std::vector<Route>& routes();
+
+/// The Allow value of a path: its routes' methods, with HEAD beside GET and OPTIONS
+/// ("GET, HEAD, POST, OPTIONS"); "" for a path no route serves.
+std::string allowed_methods(const std::string& path);
 
 /// The route label for a request path ("other" when none matches).
 std::string route_name(const std::string& method, const std::string& path);
@@ -56,10 +64,12 @@ std::string& last_error_code();
 namespace tpps::server::handlers {
 // routes_render.cpp
 void render(Service& service, const httplib::Request& req, httplib::Response& res);
+void render_get(Service& service, const httplib::Request& req, httplib::Response& res);
 void intersect(Service& service, const httplib::Request& req, httplib::Response& res);
 // routes_mesh.cpp
 void mesh(Service& service, const httplib::Request& req, httplib::Response& res);
 // routes.cpp
+void openapi(Service& service, const httplib::Request& req, httplib::Response& res);
 void presets(Service& service, const httplib::Request& req, httplib::Response& res);
 void healthz(Service& service, const httplib::Request& req, httplib::Response& res);
 void livez(Service& service, const httplib::Request& req, httplib::Response& res);

@@ -1,5 +1,7 @@
-// POST /v1/render and POST /v1/intersect: validate on the HTTP thread, run on the render
-// thread through the bounded queue, answer with the image / JSON and where the time went.
+// POST /v1/render, GET /v1/render?scene= and POST /v1/intersect: validate on the HTTP
+// thread, run on the render thread through the bounded queue, answer with the image / JSON
+// and where the time went. A render has a strong ETag (the same request gives the same
+// bytes on the same build and GL renderer), so a GET can be cached and revalidated (304).
 #include <charconv>
 #include <cstdio>
 #include <optional>
@@ -10,6 +12,9 @@
 #include "renderer/gl/driver.h"
 #include "renderer/render_api.h"
 #include "renderer/scene_json.h"
+#include "server/accept.h"
+#include "server/base64url.h"
+#include "server/conditional.h"
 #include "server/connection_watch.h"
 #include "server/routes.h"
 
@@ -121,33 +126,53 @@ void run_job(Service& s, const httplib::Request& req, const std::shared_ptr<Job>
   }
 }
 
-// image.format from Accept when the body does not name one.
-void apply_accept(json& request, const httplib::Request& req) {
-  if (!request.is_object() || !req.has_header("Accept")) return;
+// The image types a render answers with, in the server's order of preference.
+const std::vector<std::string>& image_types() {
+  static const std::vector<std::string> types = {"image/png", "image/x-exr"};
+  return types;
+}
+
+HttpError not_acceptable(const httplib::Request& req, const std::string& why) {
+  HttpError e{406, "not_acceptable", why + " (Accept: " + req.get_header_value("Accept") + ")", "Accept"};
+  e.available = image_types();
+  return e;
+}
+
+// Content negotiation: image.format from Accept when the body names none; when it names
+// one, that type must be acceptable. The refusal (406) is returned, not thrown, so that a
+// scene with problems of its own is answered 400 first.
+std::optional<HttpError> negotiate_format(json& request, const httplib::Request& req) {
+  std::optional<std::string> accept;
+  if (req.has_header("Accept")) accept = req.get_header_value("Accept");
+  if (!request.is_object()) return std::nullopt;  // parse_scene names the problem
   auto image = request.find("image");
-  if (image != request.end() && (!image->is_object() || image->contains("format"))) return;
-  const std::string accept = lower(req.get_header_value("Accept"));
-  const bool exr = accept.find("image/x-exr") != std::string::npos;
-  const bool png = accept.find("image/png") != std::string::npos;
-  if (exr && !png) request["image"]["format"] = "exr";
+  if (image != request.end() && !image->is_object()) return std::nullopt;
+  if (image != request.end() && image->contains("format")) {
+    const json& format = (*image)["format"];
+    if (!accept || !format.is_string() || (format != "png" && format != "exr")) return std::nullopt;
+    const std::string type = format == "png" ? "image/png" : "image/x-exr";
+    const std::vector<MediaRange> ranges = parse_accept(*accept);
+    if (ranges.empty() || quality(ranges, type) > 0) return std::nullopt;
+    return not_acceptable(req, "image.format asks for " + type + ", which the request does not accept");
+  }
+  const std::optional<std::string> chosen = negotiate(accept, image_types());
+  if (!chosen) return not_acceptable(req, "a render answers image/png or image/x-exr; the request accepts neither");
+  request["image"]["format"] = *chosen == "image/png" ? "png" : "exr";
+  return std::nullopt;
 }
 
+// What the answer's bytes depend on: the canonical request (its format named; nlohmann
+// objects are std::map, so key order and spacing do not matter) and who renders it.
 std::string etag_for(const Service& s, const json& canonical) {
-  // FNV-1a over what determines the bytes: the canonical request and who renders it.
-  std::string key = std::string(TPPS_VERSION) + "\n" + (s.device() ? s.device()->renderer() : "") + "\n" +
-                    canonical.dump();  // nlohmann objects are std::map: keys sorted
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "\"%016llx\"", static_cast<unsigned long long>(h));
-  return buf;
+  const RenderDevice* d = s.device();
+  return strong_etag(std::string(TPPS_VERSION) + "\n" + (d ? d->renderer() + "\n" + d->gl_version() : "") + "\n" +
+                     canonical.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
-bool matches_if_none_match(const httplib::Request& req, const std::string& etag) {
-  if (!req.has_header("If-None-Match")) return false;
-  const std::string value = req.get_header_value("If-None-Match");
-  return value.find(etag) != std::string::npos || value == "*";
-}
+// A GET render: fresh for a day in any cache. The URL fixes the answer for one build and
+// GL renderer; a new build changes the ETag, and the day bounds how long a cache keeps an
+// older build's image before it revalidates (a 304 costs no render).
+constexpr const char* kGetCacheControl = "public, max-age=86400";
 
 std::string ms(double v) {
   char buf[32];
@@ -159,11 +184,13 @@ std::string ms(double v) {
 
 namespace handlers {
 
-void render(Service& s, const httplib::Request& req, httplib::Response& res) {
-  require_json(req);
-  json request = parse_body(req);
-  apply_accept(request, req);
+namespace {
+// The render, from the request JSON of either form (a POST body or GET's ?scene=).
+void render_json(Service& s, const httplib::Request& req, httplib::Response& res, json request, bool get) {
+  res.set_header("Vary", "Accept");  // the format may follow Accept
+  const std::optional<HttpError> refusal = negotiate_format(request, req);
   auto scene = std::make_shared<Scene>(parse_scene(request));
+  if (refusal) throw *refusal;
   const long long pixels = static_cast<long long>(scene->image.width) * scene->image.height;
   if (pixels > s.options.max_pixels)
     throw HttpError{422, "image_too_large",
@@ -174,9 +201,18 @@ void render(Service& s, const httplib::Request& req, httplib::Response& res) {
   if (!s.device()) throw not_ready(s);
   const std::string etag = etag_for(s, request);
   res.set_header("ETag", etag);
-  if (matches_if_none_match(req, etag)) {
-    res.status = 304;
-    return;
+  if (get) res.set_header("Cache-Control", kGetCacheControl);
+  // RFC 9110 §13.1.2: a matching If-None-Match is 304 for GET and HEAD, 412 otherwise.
+  if (req.has_header("If-None-Match") && if_none_match(req.get_header_value("If-None-Match"), etag)) {
+    if (get) {
+      res.status = 304;
+      return;
+    }
+    throw HttpError{412, "precondition_failed",
+                    "If-None-Match matches this render's ETag " + etag +
+                        ": a POST with a matching If-None-Match is not performed (use GET /v1/render?scene= to "
+                        "revalidate a cached image)",
+                    "If-None-Match"};
   }
   // Planning and encoding run here, on this HTTP worker; the render queue only draws and
   // reads back, so the next job draws while this one is encoded.
@@ -221,6 +257,35 @@ void render(Service& s, const httplib::Request& req, httplib::Response& res) {
   res.set_header("X-Program-Cache", st.cache_hit ? "hit" : "miss");
   if (!st.program_source.empty()) res.set_header("X-Program-Source", st.program_source);  // memory, disk, compiled
   res.set_content(reinterpret_cast<const char*>(out->bytes.data()), out->bytes.size(), out->content_type.c_str());
+}
+}  // namespace
+
+void render(Service& s, const httplib::Request& req, httplib::Response& res) {
+  require_json(req);
+  render_json(s, req, res, parse_body(req), false);
+}
+
+void render_get(Service& s, const httplib::Request& req, httplib::Response& res) {
+  res.set_header("Vary", "Accept");
+  if (!req.has_param("scene"))
+    throw HttpError{400, "missing_parameter", "GET /v1/render needs ?scene=<the scene JSON, base64url-encoded>", "scene"};
+  const std::string text = req.get_param_value("scene");
+  if (text.size() > kMaxSceneParameter)
+    throw HttpError{414, "uri_too_long",
+                    "?scene= holds " + std::to_string(text.size()) + " characters, more than " +
+                        std::to_string(kMaxSceneParameter) + "; POST /v1/render takes larger scenes",
+                    "scene"};
+  const std::optional<std::string> decoded = base64url_decode(text);
+  if (!decoded)
+    throw HttpError{400, "invalid_parameter",
+                    "?scene= is not base64url (RFC 4648 section 5: A-Z a-z 0-9 - _, '=' padding optional)", "scene"};
+  json request;
+  try {
+    request = parse_json_text(*decoded);
+  } catch (const json::out_of_range& e) {
+    throw UserError("", std::string("invalid JSON: ") + e.what(), "invalid_json");
+  }
+  render_json(s, req, res, std::move(request), true);
 }
 
 void intersect(Service& s, const httplib::Request& req, httplib::Response& res) {

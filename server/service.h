@@ -40,6 +40,7 @@ struct HttpError {
   std::string code, message, path;
   int retry_after_s = 0;  // > 0: a Retry-After header
   std::string pointer = {};  // RFC 6901 JSON Pointer when `path` names a body field
+  std::vector<std::string> available = {};  // 406: the media types the route can answer with
 };
 
 /// Where the GL context stands. Recovering: a draw failed in the GL layer and the render

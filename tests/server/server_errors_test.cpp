@@ -134,10 +134,10 @@ TEST_F(ServerTest, BadInputMatrix) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 404);
   EXPECT_EQ(error_of(r)["code"], "not_found");
-  r = get("/v1/render");
+  r = get("/v1/intersect");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 405);
-  EXPECT_EQ(r->get_header_value("Allow"), "POST");
+  EXPECT_EQ(r->get_header_value("Allow"), "POST, OPTIONS");
   // None of it hurt the service.
   EXPECT_EQ(get("/healthz")->status, 200);
   EXPECT_EQ(post("/v1/render", small_scene(16, 16).dump())->status, 200);

@@ -65,20 +65,19 @@ TEST_F(ServerTest, IntersectReturnsThePapersExample) {
   EXPECT_EQ(hit["exit"]["face"], "u=1");
 }
 
-TEST_F(ServerTest, EtagAndIfNoneMatchGive304) {
+TEST_F(ServerTest, EtagIgnoresKeyOrderAndSpacing) {
   const std::string body = small_scene(32, 32).dump();
   auto first = post("/v1/render", body);
   ASSERT_TRUE(first);
   ASSERT_EQ(first->status, 200);
   const std::string etag = first->get_header_value("ETag");
   ASSERT_FALSE(etag.empty());
-  // The same request with keys in another order and other spacing is the same resource.
-  json reordered = json::parse(body);
-  std::string pretty = reordered.dump(4);
+  // The same request with keys in another order and other spacing is the same resource
+  // (a POST with that tag in If-None-Match is 412: RFC 9110 allows 304 only for GET/HEAD).
+  std::string pretty = json::parse(body).dump(4);
   auto again = post("/v1/render", pretty, {{"If-None-Match", etag}});
   ASSERT_TRUE(again);
-  EXPECT_EQ(again->status, 304);
-  EXPECT_TRUE(again->body.empty());
+  EXPECT_EQ(again->status, 412);
   EXPECT_EQ(again->get_header_value("ETag"), etag);
   auto other = post("/v1/render", small_scene(32, 32, 2.5).dump(), {{"If-None-Match", etag}});
   ASSERT_TRUE(other);
