@@ -1,6 +1,7 @@
 #include "server/openapi.h"
 
 #include "renderer/request_fields.h"
+#include "server/base64url.h"
 #include "server/routes.h"
 
 namespace tpps::server {
@@ -37,12 +38,14 @@ void add_queue_errors(json& responses) {
 }
 
 json deadline_parameters() {
+  // A header is text: its schema is the digits (a typed header schema would have clients
+  // and testers validate "1" as a string against "integer").
   return json::array({{{"name", "X-Deadline-Ms"}, {"in", "header"}, {"required", false},
-                       {"description", "the job's deadline in ms (capped by --max-deadline-ms)"},
-                       {"schema", {{"type", "integer"}, {"minimum", 1}, {"maximum", 2147483647}}}},
+                       {"description", "the job's deadline in ms, a positive integer (capped by --max-deadline-ms)"},
+                       {"schema", {{"type", "string"}, {"pattern", "^[1-9][0-9]{0,17}$"}}}},
                       {{"name", "deadline_ms"}, {"in", "query"}, {"required", false},
                        {"description", "as X-Deadline-Ms, when a header cannot be set"},
-                       {"schema", {{"type", "integer"}, {"minimum", 1}, {"maximum", 2147483647}}}}});
+                       {"schema", {{"type", "integer"}, {"minimum", 1}, {"maximum", 999999999999999999LL}}}}});
 }
 
 json render_responses(bool get) {
@@ -71,8 +74,24 @@ json render_responses(bool get) {
   return r;
 }
 
-json json_body(const char* schema, const char* description) {
-  return {{"required", true}, {"description", description}, {"content", {{"application/json", {{"schema", ref(schema)}}}}}};
+json json_body(const char* schema, const char* description, json example) {
+  return {{"required", true},
+          {"description", description},
+          {"content", {{"application/json", {{"schema", ref(schema)}, {"example", std::move(example)}}}}}};
+}
+
+// Small requests that succeed (the examples a client, and Schemathesis, start from).
+json example_scene() {
+  return {{"solids", {{{"preset", "tetrahedron"}, {"points", {{"A", {0, 0, 0}}, {"B", {3, 5, 0}}, {"C", {8, 3, 0}}, {"D", {4, 2, 7}}}}}}},
+          {"camera", {{"orbit", {{"theta", 2.0}, {"phi", 1.2}, {"radius", 13}}}}},
+          {"image", {{"width", 32}, {"height", 24}}}};
+}
+
+json example_intersect() {
+  return {{"solid",
+           {{"points", {{"A", {0, 0, 0}}, {"B", {1, 0, 0}}, {"C", {0, 1, 0}}, {"D", {0, 0, 1}}}},
+            {"weights", {{"B", "u"}, {"C", "v"}, {"D", "w"}}}}},
+          {"segments", {{{0.1, 0.1, -1}, {0.1, 0.1, 1}}}}};
 }
 
 json post_errors(json r) {
@@ -178,7 +197,7 @@ json build() {
   json render_post = {{"summary", "Render a scene to PNG or EXR"},
                       {"operationId", "renderPost"},
                       {"parameters", deadline_parameters()},
-                      {"requestBody", json_body("Scene", "the scene (api.md, Render request)")},
+                      {"requestBody", json_body("Scene", "the scene (api.md, Render request)", example_scene())},
                       {"responses", render_responses(false)}};
   render_post["parameters"].push_back(accept_parameter());
   render_post["parameters"].push_back(if_none_match_parameter("a matching tag answers 412 (a POST is not conditional on a cache)"));
@@ -189,7 +208,8 @@ json build() {
   render_get["parameters"].push_back(
       {{"name", "scene"}, {"in", "query"}, {"required", true},
        {"description", "the scene JSON, base64url-encoded (RFC 4648 section 5; '=' padding optional)"},
-       {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_-]*={0,2}$"}, {"maxLength", kMaxSceneParameter}}}});
+       {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_-]*={0,2}$"}, {"maxLength", kMaxSceneParameter}}},
+       {"example", base64url_encode(example_scene().dump())}});
   render_get["parameters"].push_back(accept_parameter());
   render_get["parameters"].push_back(if_none_match_parameter("entity tags (or *); a match answers 304"));
   paths["/v1/render"] = {{"get", render_get}, {"post", render_post}};
@@ -199,12 +219,16 @@ json build() {
   paths["/v1/intersect"]["post"] = {{"summary", "Intersect segments with a solid"},
                                     {"operationId", "intersect"},
                                     {"parameters", deadline_parameters()},
-                                    {"requestBody", json_body("IntersectRequest", "api.md, Intersect request")},
+                                    {"requestBody", json_body("IntersectRequest", "api.md, Intersect request", example_intersect())},
                                     {"responses", intersect_responses}};
   paths["/v1/mesh"]["post"] = {
       {"summary", "The solids' boundary as STL, OBJ or PLY"},
       {"operationId", "mesh"},
-      {"requestBody", json_body("MeshRequest", "a scene plus mesh options")},
+      {"requestBody", json_body("MeshRequest", "a scene plus mesh options", [] {
+         json scene = example_scene();
+         scene["mesh"] = {{"tolerance", 0.05}, {"format", "obj"}};
+         return scene;
+       }())},
       {"responses",
        post_errors({{"200", {{"description", "the mesh file"}, {"content", binary({"model/stl", "model/obj", "application/x-ply"})}}}})}};
   paths["/v1/presets"]["get"] = {{"summary", "Presets and methods"},
@@ -237,7 +261,11 @@ json build() {
       {"summary", "A viewer asset"},
       {"operationId", "viewerAsset"},
       {"parameters",
-       {{{"name", "file"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_.-]+$"}}}}}},
+       {{{"name", "file"},
+         {"in", "path"},
+         {"required", true},
+         {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_.-]+$"}}},
+         {"examples", {{"script", {{"value", "viewer.js"}}}, {"style", {{"value", "viewer.css"}}}}}}}},
       {"responses",
        {{"200", {{"description", "the asset"},
                  {"content", binary({"text/html", "text/javascript", "text/css", "application/json", "image/svg+xml",

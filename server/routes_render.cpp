@@ -42,16 +42,23 @@ void require_json(const httplib::Request& req) {
                   "Content-Type"};
 }
 
-// The render's deadline: X-Deadline-Ms (or ?deadline_ms=), capped by --max-deadline-ms.
-int deadline_ms(const Service& s, const httplib::Request& req) {
-  std::string text, where = "X-Deadline-Ms";
-  if (req.has_header("X-Deadline-Ms")) text = req.get_header_value("X-Deadline-Ms");
-  else if (req.has_param("deadline_ms")) text = req.get_param_value("deadline_ms"), where = "deadline_ms";
-  if (text.empty()) return s.options.deadline_ms;
+// One deadline field: a positive decimal number of milliseconds, 1 to 18 digits without a
+// leading zero (the OpenAPI document's pattern).
+long long parse_deadline(const std::string& text, const char* where) {
   long long ms = 0;
   auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), ms);
-  if (ec != std::errc() || end != text.data() + text.size() || ms <= 0)
+  if (text.empty() || text.size() > 18 || text[0] == '0' || ec != std::errc() || end != text.data() + text.size() ||
+      ms <= 0)
     throw HttpError{400, "invalid_header", "expected a positive number of milliseconds, got '" + text + "'", where};
+  return ms;
+}
+
+// The render's deadline: X-Deadline-Ms (or ?deadline_ms=), capped by --max-deadline-ms.
+// Both are checked when both are sent (the header wins): a bad value is never ignored.
+int deadline_ms(const Service& s, const httplib::Request& req) {
+  long long ms = s.options.deadline_ms;
+  if (req.has_param("deadline_ms")) ms = parse_deadline(req.get_param_value("deadline_ms"), "deadline_ms");
+  if (req.has_header("X-Deadline-Ms")) ms = parse_deadline(req.get_header_value("X-Deadline-Ms"), "X-Deadline-Ms");
   return static_cast<int>(std::min<long long>(ms, s.options.max_deadline_ms));
 }
 

@@ -40,6 +40,17 @@ if(TPPS_PYTHON3)
   else()
     message(STATUS "promtool not found: the metrics format test is not registered (scripts/install-deps.sh installs it)")
   endif()
+  # The OpenAPI document: valid OpenAPI 3.1, and its schemas agree with the validator on
+  # the examples, golden scenes and fuzz corpus; Schemathesis against the live service.
+  # Both make (once per build directory) a venv with PyPI packages: tests/server/api_venv.py.
+  add_test(NAME server.openapi_schema
+           COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/openapi_schema_test.py $<TARGET_FILE:tpps>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/api-venv)
+  set_tests_properties(server.openapi_schema PROPERTIES TIMEOUT 300)
+  add_test(NAME server.schemathesis
+           COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/schemathesis_test.py $<TARGET_FILE:tpps>
+                   ${CMAKE_CURRENT_BINARY_DIR}/api-venv ${CMAKE_CURRENT_BINARY_DIR}/schemathesis)
+  set_tests_properties(server.schemathesis PROPERTIES TIMEOUT 900)
   if(TPPS_CHROMIUM)
     add_test(NAME server.viewer_page
              COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.py $<TARGET_FILE:tpps> ${TPPS_CHROMIUM})
