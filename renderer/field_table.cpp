@@ -17,6 +17,12 @@ const Field& ObjectSpec::field(std::string_view key) const {
   throw std::logic_error("field table '" + name + "' has no field '" + std::string(key) + "'");
 }
 
+const std::vector<std::string>* ObjectSpec::case_keys(std::string_view key, std::string_view value) const {
+  for (const Case& c : cases)
+    if (c.key == key && c.value == value) return &c.keys;
+  return nullptr;
+}
+
 std::vector<std::string> ObjectSpec::keys() const {
   std::vector<std::string> out;
   for (const Field& f : fields) out.push_back(f.name);
@@ -202,6 +208,9 @@ json json_schema(const ObjectSpec& spec, const std::string& ref_prefix) {
   for (const auto& [a, b] : spec.exclusive) all_of.push_back({{"not", {{"required", {a, b}}}}});
   for (const auto& [a, b] : spec.one_of)
     all_of.push_back({{"oneOf", {{{"required", {a}}}, {{"required", {b}}}}}});
+  for (const ObjectSpec::Case& c : spec.cases)
+    all_of.push_back({{"if", {{"required", {c.key}}, {"properties", {{c.key, {{"const", c.value}}}}}}},
+                      {"then", {{"properties", {{c.map, {{"required", c.keys}, {"propertyNames", {{"enum", c.keys}}}}}}}}}});
   if (!all_of.empty()) s["allOf"] = all_of;
   for (const ObjectSpec::Dependency& d : spec.dependencies) {
     json need = {{"required", {d.other}}};

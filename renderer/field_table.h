@@ -51,6 +51,15 @@ struct ObjectSpec {
     std::string key, other, value, note;
   };
   std::vector<Dependency> dependencies;
+  /// {key, value, map, keys}: when `key` is `value`, the map field `map` holds exactly
+  /// `keys` (a preset's point names).
+  struct Case {
+    std::string key, value, map;
+    std::vector<std::string> keys;
+  };
+  std::vector<Case> cases;
+  /// The keys of the case whose `key` is `value` (nullptr when none is).
+  const std::vector<std::string>* case_keys(std::string_view key, std::string_view value) const;
 
   /// The field named `key` (a programming error, std::logic_error, when absent).
   const Field& field(std::string_view key) const;

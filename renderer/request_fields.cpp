@@ -57,6 +57,7 @@ const ObjectSpec& solid() {
                 weights, vector("color", 3, 0.0, 1.0, "RGB in [0, 1]")};
     s.required = {"points"};
     s.one_of = {{"preset", "weights"}};
+    for (const Preset& p : presets()) s.cases.push_back({"preset", p.name, "points", p.point_names});
     return s;
   }();
   return spec;

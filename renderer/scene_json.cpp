@@ -86,22 +86,22 @@ void read_preset_solid(const json& value, const std::string& path, Solid& solid)
                                               all + ")");
   }
   const fields::Field& point = *table::solid().field("points").item;
+  const std::vector<std::string>& names = *table::solid().case_keys("preset", solid.preset);  // its point names
   const json& points = value["points"];
   const std::string ppath = join(path, "points");
   if (!points.is_object()) throw UserError(ppath, "expected an object {\"A\": [x,y,z], ...}, got " + describe(points));
-  for (std::size_t i = 0; i < preset->point_names.size(); ++i) {
-    const std::string& name = preset->point_names[i];
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string& name = names[i];
     if (!points.contains(name)) throw UserError(join(ppath, name), "required point is missing");
     solid.point_names.push_back(name);
     solid.points.push_back(vec3(points[name], join(ppath, name), point.minimum, point.maximum));
     solid.weights.push_back(expr::parse(preset->weights[i]));
   }
   for (const auto& [name, unused] : points.items())
-    if (std::find(preset->point_names.begin(), preset->point_names.end(), name) == preset->point_names.end())
-    {
-      std::string names;
-      for (const std::string& n : preset->point_names) names += (names.empty() ? "" : ", ") + n;
-      throw UserError(join(ppath, name), "unknown point: preset '" + solid.preset + "' uses " + names);
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string all;
+      for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+      throw UserError(join(ppath, name), "unknown point: preset '" + solid.preset + "' uses " + all);
     }
 }
 
