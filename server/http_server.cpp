@@ -63,7 +63,10 @@ std::string cors_origin_for(const httplib::Request& req, const ServerOptions& o)
 
 void add_cors_headers(const httplib::Request& req, httplib::Response& res, const ServerOptions& o) {
   if (o.cors_origins.empty()) return;
-  res.set_header("Vary", res.has_header("Vary") ? res.get_header_value("Vary") + ", Origin" : "Origin");
+  // One Vary field (httplib's set_header adds another line): "Accept, Origin" on renders.
+  const std::string vary = res.has_header("Vary") ? res.get_header_value("Vary") + ", Origin" : "Origin";
+  res.headers.erase("Vary");
+  res.set_header("Vary", vary);
   const std::string allow = cors_origin_for(req, o);
   if (allow.empty()) return;
   res.set_header("Access-Control-Allow-Origin", allow);

@@ -194,7 +194,7 @@ namespace handlers {
 namespace {
 // The render, from the request JSON of either form (a POST body or GET's ?scene=).
 void render_json(Service& s, const httplib::Request& req, httplib::Response& res, json request, bool get) {
-  res.set_header("Vary", "Accept");  // the format may follow Accept
+  if (!res.has_header("Vary")) res.set_header("Vary", "Accept");  // the format may follow Accept
   const std::optional<HttpError> refusal = negotiate_format(request, req);
   auto scene = std::make_shared<Scene>(parse_scene(request));
   if (refusal) throw *refusal;

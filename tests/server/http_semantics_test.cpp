@@ -95,6 +95,12 @@ TEST(Cors, AllowedOriginsGetPreflightAndHeaders) {
   EXPECT_EQ(get->get_header_value("Access-Control-Allow-Origin"), "http://notebook.example");
   EXPECT_NE(get->get_header_value("Access-Control-Expose-Headers").find("X-Request-Id"), std::string::npos);
   EXPECT_NE(get->get_header_value("Vary").find("Origin"), std::string::npos);
+  // A render varies by both, in one field.
+  auto render = c.Get(("/v1/render?scene=" + base64url_encode(small_scene(8, 8).dump())).c_str(),
+                      {{"Origin", "http://notebook.example"}});
+  ASSERT_TRUE(render);
+  EXPECT_EQ(render->get_header_value("Vary"), "Accept, Origin");
+  EXPECT_EQ(render->get_header_value_count("Vary"), 1u);
   auto stranger = c.Get("/v1/presets", {{"Origin", "http://evil.example"}});
   ASSERT_TRUE(stranger);
   EXPECT_FALSE(stranger->has_header("Access-Control-Allow-Origin"));
@@ -118,6 +124,7 @@ TEST_F(ServerTest, GetRenderIsCacheableAndRevalidatesWith304) {
   EXPECT_EQ(first->get_header_value("Content-Type"), "image/png");
   EXPECT_EQ(first->get_header_value("Cache-Control"), "public, max-age=86400");
   EXPECT_EQ(first->get_header_value("Vary"), "Accept");
+  EXPECT_EQ(first->get_header_value_count("Vary"), 1u);
   const std::string etag = first->get_header_value("ETag");
   ASSERT_EQ(etag.size(), 34u);
   // The POST of the same scene is the same answer, with the same validator.
