@@ -197,8 +197,10 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
   gl::throw_if_stopped(stop);
   ShaderFeatures variant;
   variant.orthographic = cam.projection == Projection::Orthographic;
-  variant.ends_may_be_inside = false;
+  // Only newton reads ENDS_MAY_BE_INSIDE: other programs keep one text for every camera.
+  if (method == Method::Newton) variant.ends_may_be_inside = false;
   for (const Solid& s : scene.solids) {
+    if (method != Method::Newton) break;
     const Bounds b = sampled_bounds(s, stop);
     variant.ends_may_be_inside = variant.ends_may_be_inside || segment_ends_may_lie_in(cam, b.lo, b.hi);
   }

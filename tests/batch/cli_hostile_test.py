@@ -299,12 +299,12 @@ def read_only_and_full():
     if probe.returncode != 0:
         print("skipped: read-only and full file systems (no unshare -rm with tmpfs here)")
         return
-    # A 400x300 render is ~4.7 kB: more than the 4 kB file system holds.
+    # A 1200x900 render is well over the 4 kB the file system holds (flat-shaded faces compress well).
     for options, reason in (("ro", "Read-only file system"), ("size=4k", "No space left on device")):
         mnt = path("mnt-" + options.replace("=", ""))
         os.mkdir(mnt)
         script = f'mount -t tmpfs -o {options} tmpfs "{mnt}" && exec "$0" "$@"'
-        p = run("render", path("s.json"), "-o", os.path.join(mnt, "x.png"), "--width", "400", "--height", "300",
+        p = run("render", path("s.json"), "-o", os.path.join(mnt, "x.png"), "--width", "1200", "--height", "900",
                 shell="exec unshare -rm sh -c '" +
                 script.replace("'", "'\\''") + "' \"$0\" \"$@\"", expect=1)
         check(reason in p.stderr and "x.png" in p.stderr, f"{reason} named")

@@ -359,11 +359,14 @@ def test_exit_codes():
     scene = os.path.join(scenes, "good.json")
     run("accuracy", scene, "--method", "newton-fd", "--max-wrong", "0", "-o", path("acc.json"), expect=0)
     check(json.load(open(path("acc.json")))["coverage"]["wrong"] == 0, "newton-fd: no wrong pixel at the default tolerance")
-    # A depth tolerance far below float precision makes every float method wrong somewhere.
-    p = run("accuracy", scene, "--method", "newton-fd", "--depth-tolerance", "1e-12", "--max-wrong", "0",
+    # A depth tolerance far below float precision, with no room for float32-sized perturbations
+    # of the segments, makes every float method wrong somewhere.
+    p = run("accuracy", scene, "--method", "newton-fd", "--depth-tolerance", "1e-12", "--ambiguous-ulps", "1e-9",
+            "--max-wrong", "0",
             "-o", path("acc2.json"), expect=3)
     check(b"threshold not met" in p.stderr, "the threshold is named")
-    run("accuracy", scene, "--method", "newton-fd", "--depth-tolerance", "1e-12", "--max-wrong", "100000000",
+    run("accuracy", scene, "--method", "newton-fd", "--depth-tolerance", "1e-12", "--ambiguous-ulps", "1e-9",
+        "--max-wrong", "100000000",
         "-o", path("acc3.json"), expect=0)
     run("accuracy", scene, "--method", "bogus", "--max-wrong", "0", expect=2)
     run("accuracy", scene, "--max-wrong", "-1", expect=2)

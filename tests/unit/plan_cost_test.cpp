@@ -179,7 +179,16 @@ TEST(PlanCost, SampledBoundsAreThoseOfEvaluatePoint) {
           expected.lo = glm::min(expected.lo, m);
           expected.hi = glm::max(expected.hi, m);
         }
-    const glm::dvec3 margin = 0.05 * (expected.hi - expected.lo) + 1e-9;
+    constexpr double g = 0.3819660112501051;  // the staggered grid between (solid_checks.cpp)
+    for (int a = 0; a < 16; ++a)
+      for (int b = 0; b < 16; ++b)
+        for (int c = 0; c < 16; ++c) {
+          const glm::dvec3 m = evaluate_point(solid, (a + g) / 16.0, (b + g) / 16.0, (c + g) / 16.0);
+          expected.lo = glm::min(expected.lo, m);
+          expected.hi = glm::max(expected.hi, m);
+        }
+    const glm::dvec3 extent = expected.hi - expected.lo;
+    const glm::dvec3 margin = 0.05 * extent + 1e-9 * std::max({extent.x, extent.y, extent.z});
     const Bounds got = sampled_bounds(solid);
     for (int k = 0; k < 3; ++k) {
       EXPECT_EQ(got.lo[k], expected.lo[k] - margin[k]) << name;
@@ -197,7 +206,7 @@ TEST(PlanCost, SampledBoundsAreThoseOfEvaluatePoint) {
           f.lo = glm::min(f.lo, m);
           f.hi = glm::max(f.hi, m);
         }
-      const glm::dvec3 fm = 0.1 * (f.hi - f.lo) + 1e-6 * glm::length(got.hi - got.lo) + 1e-12;
+      const glm::dvec3 fm = 0.1 * (f.hi - f.lo) + 1e-6 * glm::length(got.hi - got.lo);
       for (int k = 0; k < 3; ++k) {
         EXPECT_EQ(faces[face].lo[k], f.lo[k] - fm[k]) << name << " face " << face;
         EXPECT_EQ(faces[face].hi[k], f.hi[k] + fm[k]) << name << " face " << face;
