@@ -7,28 +7,6 @@
 
 const int kMaxRoots = 16;
 
-// The parameter face nearest to p, and the normal there (against D when entering).
-int march_face(int solid, vec3 p, vec3 D, bool entering, out vec3 normal) {
-  vec3 c = clamp(p, 0.0, 1.0);
-  vec3 dist = min(c, 1.0 - c);
-  int axis = dist.x <= dist.y && dist.x <= dist.z ? 0 : (dist.y <= dist.z ? 1 : 2);
-  int face = 2 * axis + (c[axis] > 0.5 ? 1 : 0);
-  c[axis] = float(face & 1);
-  mat3 dM;
-  solid_eval(solid, c, dM);
-  vec3 a, b;
-  face_columns(dM, face, a, b);
-  vec3 n = cross(a, b);
-  if (length(n) > 0.0) {
-    n = normalize(n);
-    if ((dot(n, D) > 0.0) == entering) n = -n;
-  } else {
-    n = entering ? -normalize(D) : normalize(D);
-  }
-  normal = n;
-  return face;
-}
-
 Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   Hit h = no_hit();
   vec3 D = Q - P;

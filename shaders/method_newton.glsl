@@ -33,6 +33,28 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       }
     }
   }
+  // One crossing on a curved solid: its partner may sit where a face collapses (a pole), where
+  // Newton does not converge. The inside test just past (or before) the crossing tells, and
+  // bisection finds the missed boundary. (Faceted solids skip it: every planar face has its
+  // one root, and llvmpipe pays for a branch on every pixel.)
+  if (curved && h.hit && h.t_out - h.t_in <= 1e-6) {
+    float eps = 1e-4 * (span.y - span.x);
+    vec3 q = h.uvw_in;
+    if (h.t_out + eps < span.y && inside_at(solid, P, D, h.t_out + eps, q, h.iterations)) {
+      h.t_out = bisect_boundary(solid, P, D, h.t_out + eps, span.y, q, h.iterations);
+      vec3 n;
+      h.face_out = march_face(solid, q, D, false, n);
+      h.uvw_out = clamp(q, 0.0, 1.0);
+      return h;
+    }
+    q = h.uvw_in;
+    if (h.t_in - eps > span.x && inside_at(solid, P, D, h.t_in - eps, q, h.iterations)) {
+      h.t_in = bisect_boundary(solid, P, D, h.t_in - eps, span.x, q, h.iterations);
+      h.face_in = march_face(solid, q, D, true, h.normal);
+      h.uvw_in = clamp(q, 0.0, 1.0);
+      return h;
+    }
+  }
   if (!ENDS_MAY_BE_INSIDE) return h;  // one crossing alone is then a touch: both ends lie outside
   vec3 Dn = normalize(D);
   if (!h.hit) {  // no crossing: wholly outside, or wholly inside (both ends inside the bounds)

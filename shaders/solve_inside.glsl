@@ -1,5 +1,6 @@
 // tpps fragment program, shared by "newton" and "march": is a point inside the solid?
-// Solves M(u, v, w) = X by Newton (analytic Jacobian) and checks (u, v, w) ∈ [0, 1]³.
+// Solves M(u, v, w) = X by Newton (analytic Jacobian) and checks (u, v, w) ∈ [0, 1]³; a
+// boundary between an inside and an outside point by bisection; the face nearest a point.
 
 const float kInsideBand = 1e-6;  // parameters within [-band, 1 + band] count as inside
 
@@ -33,4 +34,43 @@ bool inside_at(int solid, vec3 P, vec3 D, float t, inout vec3 p, inout int itera
   if (!ok) return false;
   p = q;
   return all(greaterThanEqual(q, vec3(-kInsideBand))) && all(lessThanEqual(q, vec3(1.0 + kInsideBand)));
+}
+
+// The boundary between P + t_inside D (inside) and P + t_outside D (outside), by bisection
+// on the inside test; `p` holds the parameters of the inside end and receives those of the
+// last inside point.
+float bisect_boundary(int solid, vec3 P, vec3 D, float t_inside, float t_outside, inout vec3 p, inout int iterations) {
+  for (int k = 0; k < 24; ++k) {
+    float m = 0.5 * (t_inside + t_outside);
+    vec3 q = p;
+    if (inside_at(solid, P, D, m, q, iterations)) {
+      t_inside = m;
+      p = q;
+    } else {
+      t_outside = m;
+    }
+  }
+  return 0.5 * (t_inside + t_outside);
+}
+
+// The parameter face nearest to p, and the normal there (against D when entering).
+int march_face(int solid, vec3 p, vec3 D, bool entering, out vec3 normal) {
+  vec3 c = clamp(p, 0.0, 1.0);
+  vec3 dist = min(c, 1.0 - c);
+  int axis = dist.x <= dist.y && dist.x <= dist.z ? 0 : (dist.y <= dist.z ? 1 : 2);
+  int face = 2 * axis + (c[axis] > 0.5 ? 1 : 0);
+  c[axis] = float(face & 1);
+  mat3 dM;
+  solid_eval(solid, c, dM);
+  vec3 a, b;
+  face_columns(dM, face, a, b);
+  vec3 n = cross(a, b);
+  if (length(n) > 0.0) {
+    n = normalize(n);
+    if ((dot(n, D) > 0.0) == entering) n = -n;
+  } else {
+    n = entering ? -normalize(D) : normalize(D);
+  }
+  normal = n;
+  return face;
 }

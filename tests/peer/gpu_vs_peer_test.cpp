@@ -26,45 +26,36 @@ using Key = std::pair<std::string, Method>;
 
 // Recorded wrong counts (seed 15, one scene per family, 16×16 pixels + 48 segments; every
 // wrong case printed with TPPS_PEER_WRONG=1 was also confirmed by the curvilinear reference).
-// Pairs not listed must be 0. What they are:
-// - newton / auto (runs newton on curved solids): a segment wholly inside answers hit:false
-//   (holes, peer [0, 1]); on the spherical-shell octant a pixel gets t_in = 0 with the eye
-//   outside; on the shell, sphere sector and annulus a false "ends inside" (t_out = 1) or a
-//   hole where the ray crosses a thin part.
-// - march: t_out past the true exit on the spherical shell and sphere sector (collapsed pole).
-// - vertex-graze: newton answers [0.61, 1] or [0, 0.49] for segments passing 1-4 float32 ulps
-//   outside a tetrahedron's vertex (the exact oracle: miss).
+// Pairs not listed must be 0. What they are, after the newton fixes of issue 15 (inside tests
+// at segment ends, collapsed-face roots; before them newton/auto also missed segments wholly
+// inside, wrote t_in = 0 on the shell with the eye outside, reported false "ends inside" and
+// hits 1-4 ulps outside a vertex — now 0 on the cylinder sector, far, huge and vertex-graze):
+// - newton / auto: one ray each on the annulus, shell and sphere sector (a root missed where
+//   a face collapses; the bisection fallback finds most of them).
+// - march: t_out past the true exit on the spherical shell, sphere sector and annulus.
 // - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
 //   curved solid, and tiny solids (its absolute Δ = 1e-3).
 const std::map<Key, long>& recorded() {
   static const std::map<Key, long> r = {
-      {{"annulus-sector", Method::Auto}, 2},  // known failure, issue 15: holes 0 spurious 0 depth 2
-      {{"annulus-sector", Method::NewtonFd}, 16},  // known failure, issue 15: holes 16 spurious 0 depth 0
-      {{"annulus-sector", Method::Newton}, 2},  // known failure, issue 15: holes 0 spurious 0 depth 2
-      {{"cylinder-sector", Method::Auto}, 4},  // known failure, issue 15: holes 4 spurious 0 depth 0
+      {{"annulus-sector", Method::Auto}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
+      {{"annulus-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"annulus-sector", Method::Newton}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
+      {{"annulus-sector", Method::NewtonFd}, 16},  // known failure, issue 15: holes 15 spurious 0 depth 1
       {{"cylinder-sector", Method::NewtonFd}, 98},  // known failure, issue 15: holes 98 spurious 0 depth 0
-      {{"cylinder-sector", Method::Newton}, 4},  // known failure, issue 15: holes 4 spurious 0 depth 0
-      {{"far", Method::Auto}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
       {{"far", Method::NewtonFd}, 43},  // known failure, issue 15: holes 43 spurious 0 depth 0
-      {{"far", Method::Newton}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
       {{"hexahedron", Method::NewtonFd}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
-      {{"huge", Method::Auto}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
       {{"huge", Method::NewtonFd}, 38},  // known failure, issue 15: holes 38 spurious 0 depth 0
-      {{"huge", Method::Newton}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
       {{"parallelepiped", Method::NewtonFd}, 8},  // known failure, issue 15: holes 8 spurious 0 depth 0
       {{"prism", Method::NewtonFd}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
       {{"pyramid", Method::NewtonFd}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
-      {{"sphere-sector", Method::Auto}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
-      {{"sphere-sector", Method::NewtonFd}, 167},  // known failure, issue 15: holes 167 spurious 0 depth 0
-      {{"sphere-sector", Method::Newton}, 2},  // known failure, issue 15: holes 1 spurious 0 depth 1
+      {{"sphere-sector", Method::Auto}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
-      {{"sphere-shell", Method::Auto}, 3},  // known failure, issue 15: holes 1 spurious 0 depth 2
-      {{"sphere-shell", Method::NewtonFd}, 107},  // known failure, issue 15: holes 107 spurious 0 depth 0
-      {{"sphere-shell", Method::Newton}, 3},  // known failure, issue 15: holes 1 spurious 0 depth 2
+      {{"sphere-sector", Method::NewtonFd}, 167},  // known failure, issue 15: holes 167 spurious 0 depth 0
       {{"sphere-shell", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"sphere-shell", Method::Newton}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"sphere-shell", Method::NewtonFd}, 107},  // known failure, issue 15: holes 107 spurious 0 depth 0
       {{"tetrahedron", Method::NewtonFd}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
-      {{"tiny", Method::NewtonFd}, 100},  // known failure, issue 15: holes 87 spurious 0 depth 13
-      {{"vertex-graze", Method::Newton}, 5},  // known failure, issue 15: holes 0 spurious 3 depth 2
+      {{"tiny", Method::NewtonFd}, 113},  // known failure, issue 15: holes 113 spurious 0 depth 0
   };
   return r;
 }

@@ -55,6 +55,10 @@ if(TPPS_PYTHON3)
     add_test(NAME server.viewer_page
              COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.py $<TARGET_FILE:tpps> ${TPPS_CHROMIUM})
     set_tests_properties(server.viewer_page PROPERTIES TIMEOUT 180)
+    add_test(NAME server.viewer_cross_origin
+             COMMAND ${TPPS_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page_test.py $<TARGET_FILE:tpps> ${TPPS_CHROMIUM}
+                     --cross-origin)
+    set_tests_properties(server.viewer_cross_origin PROPERTIES TIMEOUT 180)
   else()
     message(STATUS "chromium not found: the viewer page test is not registered (scripts/install-deps.sh installs it)")
   endif()

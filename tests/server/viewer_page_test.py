@@ -3,7 +3,10 @@
 minimal WebSocket client from the standard library, so no extra packages): load the page,
 wait for the first image, drag to orbit, check that low-resolution previews and then a new
 full-resolution image arrived and that it differs; paste invalid scenes and check the API's
-error (code and JSON path) is shown.   usage: viewer_page_test.py TPPS_BINARY CHROMIUM"""
+error (code and JSON path) is shown. With --cross-origin: the same viewer page served from another
+origin (a second local HTTP server, the page's relative URLs based on tpps by <base href>), so every
+API call is a CORS request that `tpps serve --cors-origin` must allow, preflight included.
+usage: viewer_page_test.py TPPS_BINARY CHROMIUM [--cross-origin]"""
 import base64
 import json
 import os
@@ -14,7 +17,9 @@ import struct
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 from tpps_serve import start_serve, http_get, fail, read_log
 
@@ -166,8 +171,86 @@ def paste(cdp, text):
         t.dispatchEvent(new Event('input', {{bubbles: true}})); return true; }})()""")
 
 
+def cross_origin(tpps, chromium):
+    """The viewer on another origin renders through CORS; without --cors-origin it cannot."""
+    with socket.socket() as probe:  # a free port for the page's origin, known before tpps starts
+        probe.bind(("127.0.0.1", 0))
+        page_port = probe.getsockname()[1]
+    origin = f"http://127.0.0.1:{page_port}"
+    serve, port = start_serve(tpps, ["--cors-origin", origin])
+    _, index, _ = http_get(port, "/")
+    html = index.decode().replace("<head>", f'<head><base href="http://127.0.0.1:{port}/">', 1)
+    if "<base href" not in html:
+        fail("the viewer page has no <head> to put a <base> in")
+    profile = tempfile.mkdtemp(prefix="tpps-chromium-")
+    browser = None
+    pages = []
+    try:
+        class Page(BaseHTTPRequestHandler):
+            def do_GET(self):
+                body = html.encode()
+                self.send_response(200)
+                self.send_header("Content-Type", "text/html; charset=utf-8")
+                self.send_header("Content-Length", str(len(body)))
+                self.end_headers()
+                self.wfile.write(body)
+
+            def log_message(self, *args):
+                pass
+
+        page = ThreadingHTTPServer(("127.0.0.1", page_port), Page)
+        pages.append(page)
+        threading.Thread(target=page.serve_forever, daemon=True).start()
+        page_url = origin + "/"
+        browser, dev_port = start_chromium(chromium, page_url, profile)
+        cdp = Cdp(page_ws_url(dev_port, page_url))
+        cdp.wait_for(f"location.origin === {json.dumps(origin)}", "the page on the other origin", timeout=30)
+        cdp.wait_for("window.tppsViewer && window.tppsViewer.renders >= 1", "the first image across origins",
+                     timeout=90)
+        if cdp.eval("window.tppsViewer.lastError") is not None:
+            fail(f"error across origins: {cdp.eval('window.tppsViewer.lastError')}")
+        width = cdp.eval("document.getElementById('view').naturalWidth")
+        if not width:
+            fail("no image across origins")
+        # The same page against a tpps that allows no other origin: the browser blocks the call.
+        blocked = cdp.eval(f"""fetch('http://127.0.0.1:{port}/v1/presets').then(r => 'allowed ' + r.status)
+            .catch(e => 'blocked')""")
+        if blocked != "allowed 200":
+            fail(f"a CORS GET from the allowed origin failed: {blocked}")
+        other, other_port = start_serve(tpps)
+        try:
+            blocked = cdp.eval(f"""fetch('http://127.0.0.1:{other_port}/v1/render', {{method: 'POST',
+                headers: {{'Content-Type': 'application/json'}}, body: '{{}}'}}).then(r => 'allowed ' + r.status)
+                .catch(e => 'blocked')""")
+        finally:
+            other.send_signal(signal.SIGTERM)
+            other.wait(30)
+        if blocked != "blocked":
+            fail(f"a server without --cors-origin was reachable from another origin: {blocked}")
+        print(f"ok: the viewer on {origin} rendered a {width}-pixel-wide image from tpps on port {port} via CORS;"
+              " a server without --cors-origin is blocked")
+    finally:
+        for p in pages:
+            p.shutdown()
+            p.server_close()
+        if browser:
+            browser.terminate()
+            try:
+                browser.wait(10)
+            except subprocess.TimeoutExpired:
+                browser.kill()
+        serve.send_signal(signal.SIGTERM)
+        try:
+            serve.wait(30)
+        except subprocess.TimeoutExpired:
+            serve.kill()
+        shutil.rmtree(profile, ignore_errors=True)
+
+
 def main():
     tpps, chromium = sys.argv[1], sys.argv[2]
+    if "--cross-origin" in sys.argv[3:]:
+        return cross_origin(tpps, chromium)
     serve, port = start_serve(tpps)
     profile = tempfile.mkdtemp(prefix="tpps-chromium-")
     browser = None
