@@ -44,10 +44,7 @@ void Histogram::write(std::string& out, const std::string& name, const std::stri
   out += name + "_count" + braces + " " + std::to_string(count_) + "\n";
 }
 
-Metrics::Metrics() {
-  for (const char* stage : {"queue_wait", "compile", "render", "readback", "encode"})
-    stages_.emplace(stage, Histogram(latency_bounds()));
-}
+Metrics::Metrics() = default;
 
 void Metrics::count_request(const std::string& route, int status, double seconds) {
   std::lock_guard lock(mutex_);
@@ -55,15 +52,23 @@ void Metrics::count_request(const std::string& route, int status, double seconds
   latency_.try_emplace(route, latency_bounds()).first->second.observe(seconds);
 }
 
-void Metrics::count_render(const std::string& kind, const StageTimes& t, std::optional<bool> cache_hit) {
+void Metrics::count_render(const std::string& kind, const std::string& method, const StageTimes& t,
+                           std::optional<bool> cache_hit) {
   std::lock_guard lock(mutex_);
   ++renders_[kind];
-  stages_.at("queue_wait").observe(t.queue_wait_s);
-  if (kind != "render") return;  // intersect: no per-stage split
-  stages_.at("compile").observe(t.compile_s);
-  stages_.at("render").observe(t.render_s);
-  stages_.at("readback").observe(t.readback_s);
-  stages_.at("encode").observe(t.encode_s);
+  auto observe = [&](const char* stage, double seconds) {
+    const std::string labels = "stage=\"" + std::string(stage) + "\",kind=\"" + kind + "\",method=\"" + method + "\"";
+    stages_.try_emplace(labels, latency_bounds()).first->second.observe(seconds);
+  };
+  observe("queue_wait", t.queue_wait_s);
+  if (kind != "render") {  // intersect: no per-stage split
+    observe("render", t.render_s);
+    return;
+  }
+  observe("compile", t.compile_s);
+  observe("render", t.render_s);
+  observe("readback", t.readback_s);
+  observe("encode", t.encode_s);
   if (cache_hit) (*cache_hit ? cache_hits_ : cache_misses_) += 1;
   compile_seconds_ += t.compile_s;
 }
@@ -99,8 +104,8 @@ std::string Metrics::text() const {
   for (const auto& [reason, n] : rejected_)
     out += "tpps_jobs_rejected_total{reason=\"" + reason + "\"} " + std::to_string(n) + "\n";
   help(out, "tpps_render_stage_seconds", "histogram",
-       "Per finished job: queue wait, program compile, tile rendering, read-back, image encode.");
-  for (const auto& [stage, h] : stages_) h.write(out, "tpps_render_stage_seconds", "stage=\"" + stage + "\"");
+       "Per finished job, by kind and method: queue wait, program compile, tile rendering, read-back, image encode.");
+  for (const auto& [labels, h] : stages_) h.write(out, "tpps_render_stage_seconds", labels);
   help(out, "tpps_program_cache_hits_total", "counter", "Jobs that reused a compiled GL program.");
   out += "tpps_program_cache_hits_total " + std::to_string(cache_hits_) + "\n";
   help(out, "tpps_program_cache_misses_total", "counter", "Jobs that compiled a new GL program.");

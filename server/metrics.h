@@ -38,9 +38,10 @@ class Metrics {
   Metrics();
   /// One finished HTTP exchange (every response, including httplib's own 404/413).
   void count_request(const std::string& route, int status, double seconds);
-  /// A job that ran on the render thread; cache_hit says whether the program was reused
-  /// (nullopt: not known, e.g. intersect).
-  void count_render(const std::string& kind, const StageTimes& times, std::optional<bool> cache_hit);
+  /// A job that ran on the render thread; `method` is the method that ran (after auto);
+  /// cache_hit says whether the program was reused (nullopt: not known, e.g. intersect).
+  void count_render(const std::string& kind, const std::string& method, const StageTimes& times,
+                    std::optional<bool> cache_hit);
   /// A job that did not produce a result: "queue_full", "deadline", "cancelled".
   void count_rejected(const std::string& reason);
   /// Time the render queue's worker spent running a job (draw and read-back, or a CPU
@@ -60,7 +61,7 @@ class Metrics {
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, int>, unsigned long long> requests_;
   std::map<std::string, Histogram> latency_;  // by route
-  std::map<std::string, Histogram> stages_;   // by stage
+  std::map<std::string, Histogram> stages_;   // by labels: stage, kind, method
   std::map<std::string, unsigned long long> renders_;
   std::map<std::string, unsigned long long> rejected_;
   unsigned long long cache_hits_ = 0, cache_misses_ = 0;

@@ -250,7 +250,7 @@ void render_json(Service& s, const httplib::Request& req, httplib::Response& res
   const DrawStats& st = out->stats;
   StageTimes t{job->queue_wait_ms() / 1e3, st.compile_ms / 1e3, st.render_ms / 1e3, st.readback_ms / 1e3,
                out->encode_ms / 1e3};
-  s.metrics.count_render("render", t, st.cache_hit);
+  s.metrics.count_render("render", to_string(out->method), t, st.cache_hit);
   res.set_header("X-Queue-Ms", ms(job->queue_wait_ms()));
   res.set_header("X-Compile-Ms", ms(st.compile_ms));
   res.set_header("X-Render-Ms", ms(st.render_ms));
@@ -313,7 +313,8 @@ void intersect(Service& s, const httplib::Request& req, httplib::Response& res) 
     *work_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   };
   run_job(s, req, job, budget_ms);
-  s.metrics.count_render("intersect", {job->queue_wait_ms() / 1e3, 0, *work_ms / 1e3, 0, 0}, std::nullopt);
+  s.metrics.count_render("intersect", answer->value("method", std::string("unknown")),
+                        {job->queue_wait_ms() / 1e3, 0, *work_ms / 1e3, 0, 0}, std::nullopt);
   res.set_header("X-Queue-Ms", ms(job->queue_wait_ms()));
   res.set_header("X-Render-Ms", ms(*work_ms));
   res.set_header("X-Renderer", answer->value("renderer", ""));

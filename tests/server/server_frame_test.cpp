@@ -82,7 +82,7 @@ TEST_F(ServerTest, DeadlineStillGives504WithEncodingOffTheRenderThread) {
   EXPECT_EQ(r->status, 504) << r->body.substr(0, 200);
   EXPECT_EQ(error_of(r)["code"], "deadline_exceeded");
   const std::string metrics = get("/metrics")->body;
-  EXPECT_EQ(metrics.find("tpps_render_stage_seconds_count{stage=\"encode\"} 1"), std::string::npos)
+  EXPECT_EQ(metrics.find("tpps_render_stage_seconds_count{stage=\"encode\""), std::string::npos)
       << "a frame past its deadline is not encoded";
 }
 

@@ -119,7 +119,8 @@ TEST_F(ServerTest, MetricsArePrometheusText) {
         "# TYPE tpps_http_request_duration_seconds histogram",
         "tpps_http_request_duration_seconds_bucket{route=\"render\",le=\"+Inf\"} 2", "tpps_queue_depth 0",
         "tpps_renders_in_flight 0", "tpps_program_cache_misses_total 1", "tpps_program_cache_hits_total 0",
-        "tpps_compile_seconds_total", "tpps_render_stage_seconds_count{stage=\"encode\"} 1", "tpps_up 1"})
+        "tpps_compile_seconds_total", "tpps_render_stage_seconds_count{stage=\"encode\",kind=\"render\",method=\"",
+        "tpps_up 1"})
     EXPECT_NE(m.find(needle), std::string::npos) << needle;
   if (HasFailure()) ADD_FAILURE() << m;
 }
