@@ -49,14 +49,41 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // An unmatched crossing at an end where the segment runs on past the bounds (an entry with
   // no exit after it, an exit with no entry before it) is either spurious — a root the
   // watertight band accepts just beyond a face's edge, near a vertex — or its partner was
-  // missed; the class of the piece beyond it decides.
-  if (nroots > 0 && rdir[nroots - 1] > 0 && span.y < 1.0) {
-    vec3 q = ruvw[nroots - 1];
-    if (!inside_at(solid, P, D, 0.5 * (rt[nroots - 1] + span.y), q, h.iterations)) --nroots;
+  // missed (Newton does not converge where a face collapses, at a pole): the class of the
+  // segment just beyond it decides, and bisection on the inside test finds the missed partner.
+  float eps = 1e-4 * (span.y - span.x);
+  if (nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0 && span.y < 1.0) {
+    int last = nroots - 1;
+    vec3 q = ruvw[last];
+    if (rt[last] + eps < span.y && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
+      rt[nroots] = bisect_boundary(solid, P, D, rt[last] + eps, span.y, q, h.iterations);
+      vec3 n;
+      rface[nroots] = march_face(solid, q, D, false, n);
+      ruvw[nroots] = clamp(q, 0.0, 1.0);
+      rdir[nroots] = -1;
+      ++nroots;
+    } else {
+      --nroots;
+    }
   }
   if (nroots > 0 && rdir[0] < 0 && span.x > 0.0) {
     vec3 q = ruvw[0];
-    if (!inside_at(solid, P, D, 0.5 * (span.x + rt[0]), q, h.iterations)) {
+    bool partner = nroots < kMaxRoots && rt[0] - eps > span.x && inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
+    float t_entry = partner ? bisect_boundary(solid, P, D, rt[0] - eps, span.x, q, h.iterations) : 0.0;
+    if (partner) {  // make room at the front for the missed entry
+      for (int j = nroots; j > 0; --j) {
+        rt[j] = rt[j - 1];
+        rface[j] = rface[j - 1];
+        ruvw[j] = ruvw[j - 1];
+        rdir[j] = rdir[j - 1];
+      }
+      vec3 n;
+      rt[0] = t_entry;
+      rface[0] = march_face(solid, q, D, true, n);
+      ruvw[0] = clamp(q, 0.0, 1.0);
+      rdir[0] = 1;
+      ++nroots;
+    } else {
       for (int j = 1; j < nroots; ++j) {
         rt[j - 1] = rt[j];
         rface[j - 1] = rface[j];

@@ -32,13 +32,13 @@ using Key = std::pair<std::string, Method>;
 // hits 1-4 ulps outside a vertex — now 0 on the cylinder sector, far, huge and vertex-graze):
 // - newton / auto: one ray each on the annulus, shell and sphere sector (a root missed where
 //   a face collapses; the bisection fallback finds most of them).
-// - march: t_out past the true exit on the spherical shell, sphere sector and annulus.
+// - march: one depth error on the sphere sector (before its bisection fallback for a missed
+//   partner: t_out past the true exit on the shell, sphere sector and annulus).
 // - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
 //   curved solid, and tiny solids (its absolute Δ = 1e-3).
 const std::map<Key, long>& recorded() {
   static const std::map<Key, long> r = {
       {{"annulus-sector", Method::Auto}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
-      {{"annulus-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"annulus-sector", Method::Newton}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
       {{"annulus-sector", Method::NewtonFd}, 16},  // known failure, issue 15: holes 15 spurious 0 depth 1
       {{"cylinder-sector", Method::NewtonFd}, 98},  // known failure, issue 15: holes 98 spurious 0 depth 0
@@ -51,7 +51,6 @@ const std::map<Key, long>& recorded() {
       {{"sphere-sector", Method::Auto}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-sector", Method::NewtonFd}, 167},  // known failure, issue 15: holes 167 spurious 0 depth 0
-      {{"sphere-shell", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-shell", Method::Newton}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-shell", Method::NewtonFd}, 107},  // known failure, issue 15: holes 107 spurious 0 depth 0
       {{"tetrahedron", Method::NewtonFd}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
