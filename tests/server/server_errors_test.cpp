@@ -176,7 +176,9 @@ TEST_F(ServerTest, ConcurrentRequestsGetAnImageOr503) {
   constexpr int kScenes = 3, kClients = 12;
   std::vector<std::string> bodies, reference;
   for (int i = 0; i < kScenes; ++i) {
-    bodies.push_back(small_scene(160, 120, 1.0 + 0.7 * i).dump());
+    json scene = small_scene(160, 120, 1.0 + 0.7 * i);
+    scene["method"] = "newton-fd";  // tens of ms per frame, so 12 clients do meet a full queue
+    bodies.push_back(scene.dump());
     auto r = post("/v1/render", bodies.back());
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 200);
