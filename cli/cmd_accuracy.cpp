@@ -91,7 +91,7 @@ static void register_accuracy(CLI::App& app, int& exit_code) {
   cmd->add_option("--heatmap", args->heatmap, "write a PNG of where the errors are");
   cmd->add_option("--width", args->width, "image width (overrides image.width)")->check(CLI::Range(1, 8192));
   cmd->add_option("--height", args->height, "image height (overrides image.height)")->check(CLI::Range(1, 8192));
-  cmd->add_option("--ambiguous-ulps", args->ambiguous_ulps, "ambiguity radius in float32 ulps of the scene size")
+  cmd->add_option("--ambiguous-ulps", args->ambiguous_ulps, "perturbation radius in float32 ulps of the scene size: a mismatch is ambiguous only when the exact answer for the segment moved this far agrees with the method (default 8)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--depth-tolerance", args->depth_relative, "depth tolerance, relative to the solid's diameter")
       ->check(CLI::PositiveNumber);

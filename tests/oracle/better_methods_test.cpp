@@ -37,7 +37,7 @@ TEST(BetterMethods, StabilitySuiteAgainstTheOracle) {
       {{1, "face-plane", Method::March}, 48},
       {{1, "face-plane", Method::Newton}, 4},
       {{1, "graze-1e-7", Method::March}, 23},
-      {{1, "vertex", Method::March}, 12},
+      {{1, "vertex", Method::March}, 11},
       {{1, "vertex", Method::Newton}, 1},
       {{5, "degenerate-faces", Method::March}, 64},
       {{5, "degenerate-faces", Method::Newton}, 1},
