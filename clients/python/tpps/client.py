@@ -5,7 +5,6 @@ import os
 import re
 import shutil
 import subprocess
-import tempfile
 import urllib.error
 import urllib.request
 
@@ -60,7 +59,7 @@ class Client:
         if self.url:
             data, ctype = self._post("/v1/render", scene)
         else:
-            data = self._run_to_file(["render"], scene, "." + str(fmt))
+            data = self._run_to_stdout(["render"], scene, str(fmt))
             ctype = "image/x-exr" if fmt == "exr" else "image/png"
         return Image(data, ctype)
 
@@ -89,7 +88,7 @@ class Client:
         if self.url:
             data, _ = self._post("/v1/mesh", scene)
         else:
-            data = self._run_to_file(["mesh"], scene, "." + str(format))
+            data = self._run_to_stdout(["mesh"], scene, str(format))
         return MeshFile(data, format)
 
     # --- transports ---------------------------------------------------------------------
@@ -120,14 +119,9 @@ class Client:
             self._raise_cli(r.returncode, r.stderr.decode(errors="replace"))
         return r.stdout
 
-    def _run_to_file(self, command, scene, suffix):
-        with tempfile.TemporaryDirectory(prefix="tpps-client-") as d:
-            src, out = os.path.join(d, "scene.json"), os.path.join(d, "out" + suffix)
-            with open(src, "w") as f:
-                json.dump(scene, f)
-            self._run([*command, src, "-o", out], b"")
-            with open(out, "rb") as f:
-                return f.read()
+    def _run_to_stdout(self, command, scene, fmt):
+        # The scene on stdin, the image or mesh on stdout (`-o -`): no temporary files.
+        return self._run([*command, "-", "-o", "-", "--format", fmt], json.dumps(scene).encode())
 
     @staticmethod
     def _raise_cli(rc, stderr):
