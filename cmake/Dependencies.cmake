@@ -1,4 +1,4 @@
-# Every third-party library tpps uses, found once (see ../shared/docs/toolchain-notes.md).
+# Every third-party library tpps uses, found once (known pitfalls of each: docs/toolchain.md).
 find_package(Threads REQUIRED)            # before glslang: its config forgets it
 find_package(PkgConfig REQUIRED)
 set(OpenGL_GL_PREFERENCE GLVND)

@@ -171,6 +171,25 @@ def paste(cdp, text):
         t.dispatchEvent(new Event('input', {{bubbles: true}})); return true; }})()""")
 
 
+def stop_all(browser, serve, profile):
+    """Ends Chromium and tpps serve (SIGTERM, then kill) and removes the profile; returns the
+    serve exit code ("timeout" when it had to be killed)."""
+    if browser:
+        browser.terminate()
+        try:
+            browser.wait(10)
+        except subprocess.TimeoutExpired:
+            browser.kill()
+    serve.send_signal(signal.SIGTERM)
+    try:
+        code = serve.wait(30)
+    except subprocess.TimeoutExpired:
+        serve.kill()
+        code = "timeout"
+    shutil.rmtree(profile, ignore_errors=True)
+    return code
+
+
 def cross_origin(tpps, chromium):
     """The viewer on another origin renders through CORS; without --cors-origin it cannot."""
     with socket.socket() as probe:  # a free port for the page's origin, known before tpps starts
@@ -233,18 +252,7 @@ def cross_origin(tpps, chromium):
         for p in pages:
             p.shutdown()
             p.server_close()
-        if browser:
-            browser.terminate()
-            try:
-                browser.wait(10)
-            except subprocess.TimeoutExpired:
-                browser.kill()
-        serve.send_signal(signal.SIGTERM)
-        try:
-            serve.wait(30)
-        except subprocess.TimeoutExpired:
-            serve.kill()
-        shutil.rmtree(profile, ignore_errors=True)
+        stop_all(browser, serve, profile)
 
 
 def main():
@@ -301,19 +309,7 @@ def main():
             fail(f"the JSON error is not shown: {shown!r}")
         print(f"ok: {len(history)} images ({sum(h['lowRes'] for h in history)} previews), errors shown: {shown[:60]!r}")
     finally:
-        if browser:
-            browser.terminate()
-            try:
-                browser.wait(10)
-            except subprocess.TimeoutExpired:
-                browser.kill()
-        serve.send_signal(signal.SIGTERM)
-        try:
-            code = serve.wait(30)
-        except subprocess.TimeoutExpired:
-            serve.kill()
-            code = "timeout"
-        shutil.rmtree(profile, ignore_errors=True)
+        code = stop_all(browser, serve, profile)
     if code != 0:
         fail(f"tpps serve exited {code}\n{read_log(serve)}")
 
