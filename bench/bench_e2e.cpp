@@ -6,9 +6,9 @@
 #include <ctime>
 #include <fstream>
 
-#include "renderer/image_encode.h"
-#include "renderer/render_api.h"
-#include "renderer/scene_json.h"
+#include "renderer/image/image_encode.h"
+#include "renderer/api/render_api.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::bench {
 

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 
 namespace tpps::bench {
 

@@ -16,11 +16,11 @@
 #include "bench/bench_null.h"
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
-#include "renderer/face_planes.h"
-#include "renderer/image_encode.h"
-#include "renderer/render_device.h"
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
+#include "renderer/geometry/face_planes.h"
+#include "renderer/image/image_encode.h"
+#include "renderer/gl/render_device.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
 
 namespace {
 

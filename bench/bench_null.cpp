@@ -1,6 +1,6 @@
 #include "bench/bench_null.h"
 
-#include "renderer/shader_codegen.h"
+#include "renderer/plan/shader_codegen.h"
 
 namespace tpps::bench {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The cost floor: a plan with the same targets and read-back as a real one, drawn as one
 // tile, whose fragment program only writes constants.
-#include "renderer/render_plan.h"
+#include "renderer/plan/render_plan.h"
 
 namespace tpps::bench {
 

@@ -13,7 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "renderer/peer/peer_run.h"
-#include "renderer/scene_json.h"
+#include "renderer/scene/scene_json.h"
 
 namespace {
 

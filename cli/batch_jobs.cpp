@@ -8,8 +8,8 @@
 
 #include "cli/batch_names.h"
 #include "cli/cli_common.h"
-#include "renderer/error.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

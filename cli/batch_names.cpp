@@ -3,7 +3,7 @@
 #include <charconv>
 #include <vector>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 namespace tpps::cli {
 

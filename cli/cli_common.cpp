@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/driver.h"
 
 namespace tpps::cli {

@@ -7,9 +7,9 @@
 #include "cli/scene_set.h"
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
-#include "renderer/face_planes.h"
-#include "renderer/image_encode.h"
-#include "renderer/scene_json.h"
+#include "renderer/geometry/face_planes.h"
+#include "renderer/image/image_encode.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

@@ -27,11 +27,11 @@
 #include "cli/commands.h"
 #include "cli/scene_set.h"
 #include "cli/term_style.h"
-#include "renderer/error.h"
-#include "renderer/image_encode.h"
-#include "renderer/render_api.h"
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/image/image_encode.h"
+#include "renderer/api/render_api.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

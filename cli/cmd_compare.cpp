@@ -4,7 +4,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/image_compare.h"
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 namespace tpps::cli {
 

@@ -15,9 +15,9 @@
 #include "cli/junit_report.h"
 #include "cli/scene_set.h"
 #include "cli/term_style.h"
-#include "renderer/error.h"
-#include "renderer/render_api.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/api/render_api.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

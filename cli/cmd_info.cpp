@@ -3,8 +3,8 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "renderer/presets.h"
-#include "renderer/render_device.h"
+#include "renderer/scene/presets.h"
+#include "renderer/gl/render_device.h"
 
 namespace tpps::cli {
 

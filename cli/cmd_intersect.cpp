@@ -4,8 +4,8 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/scene_set.h"
-#include "renderer/render_api.h"
-#include "renderer/scene_json.h"
+#include "renderer/api/render_api.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

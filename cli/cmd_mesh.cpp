@@ -5,9 +5,9 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/scene_set.h"
-#include "renderer/error.h"
-#include "renderer/json_text.h"
-#include "renderer/mesh_export.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/json_text.h"
+#include "renderer/mesh/mesh_export.h"
 
 namespace tpps::cli {
 

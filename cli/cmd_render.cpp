@@ -6,10 +6,10 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/scene_set.h"
-#include "renderer/error.h"
-#include "renderer/methods.h"
-#include "renderer/render_api.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/methods.h"
+#include "renderer/api/render_api.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

@@ -9,7 +9,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/env_flags.h"
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "server/http_server.h"
 
 namespace tpps::cli {

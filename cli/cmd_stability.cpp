@@ -4,7 +4,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "renderer/accuracy/stability_run.h"
-#include "renderer/scene_json.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 namespace tpps::cli {
 

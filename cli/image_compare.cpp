@@ -11,8 +11,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include "cli/file_io.h"
-#include "renderer/error.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::cli {
 

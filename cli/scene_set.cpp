@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 namespace tpps::cli {
 

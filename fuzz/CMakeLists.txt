@@ -24,13 +24,13 @@ set(SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-p
 # The parsing core: what parse_scene / parse_intersect_request / expr::parse need to link.
 file(GLOB TPPS_EXPR_SOURCES CONFIGURE_DEPENDS ${TPPS_ROOT}/renderer/expr/*.cpp)
 add_library(tpps_parse_core STATIC
-  ${TPPS_ROOT}/renderer/scene_json.cpp
-  ${TPPS_ROOT}/renderer/json_text.cpp
-  ${TPPS_ROOT}/renderer/json_fields.cpp
-  ${TPPS_ROOT}/renderer/presets.cpp
-  ${TPPS_ROOT}/renderer/solid_checks.cpp
-  ${TPPS_ROOT}/renderer/methods.cpp
-  ${TPPS_ROOT}/renderer/face_planes.cpp
+  ${TPPS_ROOT}/renderer/scene/scene_json.cpp
+  ${TPPS_ROOT}/renderer/scene/json_text.cpp
+  ${TPPS_ROOT}/renderer/scene/json_fields.cpp
+  ${TPPS_ROOT}/renderer/scene/presets.cpp
+  ${TPPS_ROOT}/renderer/geometry/solid_checks.cpp
+  ${TPPS_ROOT}/renderer/scene/methods.cpp
+  ${TPPS_ROOT}/renderer/geometry/face_planes.cpp
   ${TPPS_EXPR_SOURCES})
 target_include_directories(tpps_parse_core PUBLIC ${TPPS_ROOT})
 target_link_libraries(tpps_parse_core PUBLIC nlohmann_json::nlohmann_json glm::glm)

@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <string_view>
 
-#include "renderer/error.h"
-#include "renderer/methods.h"
-#include "renderer/scene_json.h"
-#include "renderer/solid_checks.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/methods.h"
+#include "renderer/scene/scene_json.h"
+#include "renderer/geometry/solid_checks.h"
 
 namespace {
 

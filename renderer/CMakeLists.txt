@@ -1,8 +1,18 @@
 # tpps_core: the renderer library (no I/O beyond GL and in-memory encoding, no argv, no HTTP).
+# One folder per stage (README "Architecture"): scene/ (schema, parsing), geometry/ (facts about
+# solids, camera, footprint), plan/ (program text and uniforms), gl/ (context, driver, device),
+# image/ (frames and encoders), mesh/, reference/ (CPU curvilinear reference), api/ (what the
+# CLI and the server call).
 file(GLOB TPPS_CORE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/expr/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/geometry/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plan/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/api/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
 add_library(tpps_core STATIC ${TPPS_CORE_SOURCES})

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "server/elastic_pool.h"
 #include "server/routes.h"
 

@@ -1,6 +1,6 @@
 #include "server/openapi.h"
 
-#include "renderer/request_fields.h"
+#include "renderer/scene/request_fields.h"
 #include "server/base64url.h"
 #include "server/routes.h"
 

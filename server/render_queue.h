@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "renderer/gl/driver.h"
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 #include "server/metrics.h"
 
 namespace tpps::server {

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "renderer/error.h"
-#include "renderer/methods.h"
-#include "renderer/presets.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/methods.h"
+#include "renderer/scene/presets.h"
 #include "server/process_metrics.h"
 #include "server/viewer_assets.h"
 

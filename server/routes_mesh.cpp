@@ -2,9 +2,9 @@
 // not the render queue). Body: a scene plus an optional "mesh": {"tolerance", "format"}.
 #include <nlohmann/json.hpp>
 
-#include "renderer/error.h"
-#include "renderer/json_text.h"
-#include "renderer/mesh_export.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/json_text.h"
+#include "renderer/mesh/mesh_export.h"
 #include "server/routes.h"
 
 namespace tpps::server::handlers {

@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/driver.h"
-#include "renderer/render_api.h"
-#include "renderer/scene_json.h"
+#include "renderer/api/render_api.h"
+#include "renderer/scene/scene_json.h"
 #include "server/accept.h"
 #include "server/base64url.h"
 #include "server/conditional.h"

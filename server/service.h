@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "renderer/gl/platform.h"
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 #include "server/guarded_stream.h"
 #include "server/metrics.h"
 #include "server/render_queue.h"

@@ -6,9 +6,9 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/accuracy/trace.h"
-#include "renderer/camera.h"
-#include "renderer/cpu_methods.h"
-#include "renderer/render_plan.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/api/cpu_methods.h"
+#include "renderer/plan/render_plan.h"
 
 namespace tpps {
 

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/accuracy/compare.h"
-#include "renderer/render_device.h"
-#include "renderer/scene.h"
+#include "renderer/gl/render_device.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps {
 

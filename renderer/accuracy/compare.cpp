@@ -5,7 +5,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/cpu_methods.h"
+#include "renderer/api/cpu_methods.h"
 
 namespace tpps {
 

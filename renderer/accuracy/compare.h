@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "renderer/oracle/polytope.h"
-#include "renderer/segment_hit.h"
+#include "renderer/geometry/segment_hit.h"
 
 namespace tpps {
 

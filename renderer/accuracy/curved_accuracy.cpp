@@ -6,9 +6,9 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/accuracy/trace.h"
-#include "renderer/camera.h"
+#include "renderer/geometry/camera.h"
 #include "renderer/reference/curved_reference.h"
-#include "renderer/solid_checks.h"
+#include "renderer/geometry/solid_checks.h"
 
 namespace tpps {
 

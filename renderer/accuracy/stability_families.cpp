@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/oracle/polytope.h"
-#include "renderer/presets.h"
+#include "renderer/scene/presets.h"
 
 namespace tpps {
 

@@ -8,7 +8,7 @@
 
 #include "renderer/accuracy/compare.h"
 #include "renderer/accuracy/stability_families.h"
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 
 namespace tpps {
 

@@ -1,8 +1,8 @@
 #include "renderer/accuracy/trace.h"
 
-#include "renderer/camera.h"
-#include "renderer/render_api.h"
-#include "renderer/render_plan.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/api/render_api.h"
+#include "renderer/plan/render_plan.h"
 
 namespace tpps {
 

@@ -4,9 +4,9 @@
 // method.
 #include <vector>
 
-#include "renderer/render_device.h"
-#include "renderer/scene.h"
-#include "renderer/segment_hit.h"
+#include "renderer/gl/render_device.h"
+#include "renderer/scene/scene.h"
+#include "renderer/geometry/segment_hit.h"
 
 namespace tpps {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "renderer/expr/expr.h"
-#include "renderer/stop_token.h"
+#include "renderer/core/stop_token.h"
 
 namespace tpps::expr {
 

@@ -12,9 +12,9 @@
 #include <optional>
 #include <utility>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/glsl_validate.h"
-#include "renderer/large_buffer.h"
+#include "renderer/core/large_buffer.h"
 
 namespace tpps::gl {
 

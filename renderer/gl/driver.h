@@ -9,16 +9,16 @@
 #include <optional>
 #include <string>
 
-#include "renderer/frame.h"
+#include "renderer/image/frame.h"
 #include "renderer/gl/gl_api.h"
 #include "renderer/gl/platform.h"
 #include "renderer/gl/program_cache.h"
-#include "renderer/render_plan.h"
-#include "renderer/stop_token.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/core/stop_token.h"
 
 namespace tpps::gl {
 
-// DrawCancelled and StopToken live in renderer/stop_token.h (planning stops with them too).
+// DrawCancelled and StopToken live in renderer/core/stop_token.h (planning stops with them too).
 
 class Driver {
  public:

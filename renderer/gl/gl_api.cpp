@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/platform.h"
 
 namespace tpps::gl {

@@ -7,7 +7,7 @@
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 namespace tpps::gl {
 

@@ -13,7 +13,7 @@
 #include <cstdlib>
 #include <utility>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/platform_detail.h"
 #include "renderer/gl/program_cache.h"
 

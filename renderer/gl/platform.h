@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "renderer/frame.h"
+#include "renderer/image/frame.h"
 
 namespace tpps::gl {
 

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/platform_detail.h"
 
 namespace tpps::gl::detail {

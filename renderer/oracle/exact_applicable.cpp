@@ -6,11 +6,11 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/cpu_methods.h"
-#include "renderer/error.h"
+#include "renderer/api/cpu_methods.h"
+#include "renderer/core/error.h"
 #include "renderer/oracle/exact_polytope.h"
-#include "renderer/render_api.h"
-#include "renderer/solid_checks.h"
+#include "renderer/api/render_api.h"
+#include "renderer/geometry/solid_checks.h"
 
 namespace tpps {
 

@@ -10,7 +10,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/oracle/exact_polytope.h"
 
 namespace tpps::oracle {

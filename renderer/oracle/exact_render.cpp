@@ -7,11 +7,11 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/camera.h"
-#include "renderer/cpu_methods.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/api/cpu_methods.h"
 #include "renderer/oracle/exact_solid.h"
 #include "renderer/oracle/parallel_chunks.h"
-#include "renderer/render_plan.h"
+#include "renderer/plan/render_plan.h"
 
 namespace tpps {
 

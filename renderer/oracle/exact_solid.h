@@ -5,7 +5,7 @@
 
 #include "renderer/oracle/exact_clip.h"
 #include "renderer/oracle/parameter_inverse.h"
-#include "renderer/segment_hit.h"
+#include "renderer/geometry/segment_hit.h"
 
 namespace tpps::oracle {
 

@@ -6,7 +6,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps::oracle {
 

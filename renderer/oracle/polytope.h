@@ -8,7 +8,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps {
 

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "renderer/peer/peer_mesh.h"
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps::peer {
 

@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "renderer/methods.h"
+#include "renderer/scene/methods.h"
 #include "renderer/peer/embree_peer.h"
-#include "renderer/segment_hit.h"
+#include "renderer/geometry/segment_hit.h"
 
 namespace tpps::peer {
 

@@ -5,7 +5,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/oracle/polytope.h"
 #include "renderer/reference/reference_detail.h"
 

@@ -10,8 +10,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "renderer/mesh_export.h"
-#include "renderer/scene.h"
+#include "renderer/mesh/mesh_export.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps::peer {
 

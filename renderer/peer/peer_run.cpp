@@ -4,9 +4,9 @@
 #include <cstdio>
 
 #include "renderer/accuracy/trace.h"
-#include "renderer/camera.h"
-#include "renderer/cpu_methods.h"
-#include "renderer/error.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/api/cpu_methods.h"
+#include "renderer/core/error.h"
 #include "renderer/reference/curved_reference.h"
 
 namespace tpps::peer {

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "renderer/methods.h"
+#include "renderer/scene/methods.h"
 #include "renderer/peer/peer_judge.h"
 #include "renderer/peer/peer_scenes.h"
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 
 namespace tpps::peer {
 

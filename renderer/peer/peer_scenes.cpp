@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/accuracy/trace.h"
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/oracle/polytope.h"
-#include "renderer/scene_json.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::peer {
 

@@ -31,8 +31,8 @@
 // segment). Root residual tolerance: 1e-11 · scale.
 #include <vector>
 
-#include "renderer/scene.h"
-#include "renderer/segment_hit.h"
+#include "renderer/scene/scene.h"
+#include "renderer/geometry/segment_hit.h"
 
 namespace tpps::reference {
 

@@ -5,7 +5,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/face_planes.h"
+#include "renderer/geometry/face_planes.h"
 #include "renderer/reference/reference_detail.h"
 
 namespace tpps::reference::detail {

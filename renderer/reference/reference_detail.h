@@ -11,7 +11,7 @@
 #include "renderer/reference/curved_reference.h"
 #include "renderer/reference/solve3.h"
 #include "renderer/reference/tape.h"
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps::reference::detail {
 

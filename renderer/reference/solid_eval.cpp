@@ -5,7 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/reference/reference_detail.h"
-#include "renderer/solid_checks.h"
+#include "renderer/geometry/solid_checks.h"
 
 namespace tpps::reference::detail {
 

@@ -8,7 +8,7 @@
 #include "cli/batch_names.h"
 #include "cli/batch_progress.h"
 #include "cli/image_compare.h"
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 using namespace tpps::cli;
 

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "cli/file_io.h"
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 using namespace tpps::cli;
 namespace fs = std::filesystem;

@@ -8,7 +8,7 @@
 #include "cli/junit_report.h"
 #include "cli/scene_set.h"
 #include "cli/term_style.h"
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 
 using namespace tpps::cli;
 

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/accuracy/accuracy_report.h"
-#include "renderer/scene_json.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 namespace {

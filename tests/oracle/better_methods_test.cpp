@@ -12,9 +12,9 @@
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
 #include "renderer/accuracy/stability_families.h"
-#include "renderer/scene_json.h"
+#include "renderer/scene/scene_json.h"
 #include "renderer/accuracy/stability_run.h"
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 
 namespace tpps {
 namespace {

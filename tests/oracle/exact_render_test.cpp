@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/cpu_methods.h"
-#include "renderer/error.h"
-#include "renderer/render_api.h"
-#include "renderer/render_plan.h"
+#include "renderer/api/cpu_methods.h"
+#include "renderer/core/error.h"
+#include "renderer/api/render_api.h"
+#include "renderer/plan/render_plan.h"
 #include "test_solids.h"
 
 namespace tpps {

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/cpu_methods.h"
-#include "renderer/error.h"
+#include "renderer/api/cpu_methods.h"
+#include "renderer/core/error.h"
 #include "renderer/oracle/polytope.h"
-#include "renderer/presets.h"
+#include "renderer/scene/presets.h"
 #include "test_solids.h"
 
 namespace tpps {

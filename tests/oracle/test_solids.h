@@ -5,8 +5,8 @@
 #include <glm/geometric.hpp>
 #include <string>
 
-#include "renderer/presets.h"
-#include "renderer/scene.h"
+#include "renderer/scene/presets.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps::testing {
 

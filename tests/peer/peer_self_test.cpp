@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "renderer/accuracy/trace.h"
-#include "renderer/camera.h"
-#include "renderer/cpu_methods.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/api/cpu_methods.h"
 #include "renderer/peer/embree_peer.h"
 #include "renderer/peer/peer_judge.h"
 #include "renderer/peer/peer_scenes.h"

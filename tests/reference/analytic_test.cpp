@@ -7,7 +7,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "renderer/face_planes.h"
+#include "renderer/geometry/face_planes.h"
 #include "renderer/reference/curved_reference.h"
 #include "renderer/reference/reference_detail.h"
 #include "tests/reference/reference_solids.h"

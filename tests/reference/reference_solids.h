@@ -5,8 +5,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "renderer/presets.h"
-#include "renderer/scene.h"
+#include "renderer/scene/presets.h"
+#include "renderer/scene/scene.h"
 
 namespace tpps::reference_testing {
 

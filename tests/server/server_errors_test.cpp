@@ -10,7 +10,7 @@
 #include <chrono>
 #include <thread>
 
-#include "renderer/methods.h"
+#include "renderer/scene/methods.h"
 #include "server_fixture.h"
 
 namespace tpps::server::test {

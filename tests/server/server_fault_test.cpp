@@ -3,7 +3,7 @@
 // requests are served as before (same bytes).
 #include <thread>
 
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 #include "server_fixture.h"
 
 namespace tpps::server::test {

@@ -2,7 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "renderer/image_encode.h"
+#include "renderer/image/image_encode.h"
 #include "server_fixture.h"
 
 namespace tpps::server::test {

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
 #include "tests/unit/test_device.h"
 
 namespace tpps {

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/expr/expr.h"
-#include "renderer/scene_json.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 namespace {

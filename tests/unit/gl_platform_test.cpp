@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "renderer/error.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/platform.h"
 
 namespace tpps::gl {

@@ -10,10 +10,10 @@
 #include <OpenImageIO/half.h>
 #include <OpenImageIO/imageio.h>
 
-#include "renderer/image_encode.h"
-#include "renderer/render_api.h"
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
+#include "renderer/image/image_encode.h"
+#include "renderer/api/render_api.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
 #include "tests/unit/test_device.h"
 
 namespace tpps {

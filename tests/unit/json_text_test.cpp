@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "renderer/error.h"
-#include "renderer/json_text.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/json_text.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 namespace {

@@ -4,10 +4,10 @@
 
 #include "tests/unit/test_device.h"
 
-#include "renderer/error.h"
-#include "renderer/render_api.h"
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/api/render_api.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 namespace {

@@ -13,15 +13,15 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
-#include "renderer/error.h"
-#include "renderer/face_planes.h"
+#include "renderer/core/error.h"
+#include "renderer/geometry/face_planes.h"
 #include "renderer/gl/glsl_validate.h"
-#include "renderer/methods.h"
-#include "renderer/presets.h"
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
-#include "renderer/shader_codegen.h"
-#include "renderer/solid_checks.h"
+#include "renderer/scene/methods.h"
+#include "renderer/scene/presets.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
+#include "renderer/plan/shader_codegen.h"
+#include "renderer/geometry/solid_checks.h"
 
 namespace tpps {
 namespace {

@@ -16,9 +16,9 @@
 #include <gtest/gtest.h>
 
 #include "renderer/gl/program_cache.h"
-#include "renderer/render_device.h"
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
+#include "renderer/gl/render_device.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 namespace {

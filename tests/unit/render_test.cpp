@@ -10,13 +10,13 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/camera.h"
-#include "renderer/error.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/core/error.h"
 #include "renderer/gl/glsl_validate.h"
-#include "renderer/image_encode.h"
-#include "renderer/render_api.h"
-#include "renderer/render_plan.h"
-#include "renderer/scene_json.h"
+#include "renderer/image/image_encode.h"
+#include "renderer/api/render_api.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 namespace {

@@ -2,8 +2,8 @@
 // exact JSON path and problem.
 #include <gtest/gtest.h>
 
-#include "renderer/error.h"
-#include "renderer/scene_json.h"
+#include "renderer/core/error.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 namespace {

@@ -8,11 +8,11 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/camera.h"
-#include "renderer/face_planes.h"
-#include "renderer/solid_checks.h"
-#include "renderer/scene_json.h"
-#include "renderer/screen_footprint.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/geometry/face_planes.h"
+#include "renderer/geometry/solid_checks.h"
+#include "renderer/scene/scene_json.h"
+#include "renderer/geometry/screen_footprint.h"
 
 namespace tpps {
 namespace {

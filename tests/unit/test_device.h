@@ -1,7 +1,7 @@
 #pragma once
 // The GL render device shared by the GPU tests of one test binary (creating a context costs
 // ~0.1 s; one per binary keeps the suite quick).
-#include "renderer/render_device.h"
+#include "renderer/gl/render_device.h"
 
 namespace tpps::testing {
 

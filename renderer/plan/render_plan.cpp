@@ -1,0 +1,287 @@
+#include "renderer/plan/render_plan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "renderer/core/error.h"
+#include "renderer/geometry/face_planes.h"
+#include "renderer/plan/shader_codegen.h"
+#include "renderer/geometry/screen_footprint.h"
+#include "renderer/geometry/solid_checks.h"
+
+namespace tpps {
+
+namespace {
+
+UniformValue floats(std::string name, int components, std::vector<float> values) {
+  UniformValue u;
+  u.name = std::move(name);
+  u.components = components;
+  u.floats = std::move(values);
+  return u;
+}
+
+UniformValue doubles(std::string name, int components, std::vector<double> values) {
+  UniformValue u;
+  u.name = std::move(name);
+  u.is_double = true;
+  u.components = components;
+  u.doubles = std::move(values);
+  return u;
+}
+
+UniformValue ints(std::string name, int components, std::vector<int> values) {
+  UniformValue u;
+  u.name = std::move(name);
+  u.is_int = true;
+  u.components = components;
+  u.ints = std::move(values);
+  return u;
+}
+
+std::vector<float> vec3f(const glm::dvec3& v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
+
+void append(std::vector<float>& out, const glm::dvec3& v) {
+  out.push_back(static_cast<float>(v.x));
+  out.push_back(static_cast<float>(v.y));
+  out.push_back(static_cast<float>(v.z));
+}
+
+// What the program of `method` needs, and the uniforms that go with it. Coordinates are
+// shifted by `origin` and divided by `scale` (in double, before rounding to float): the
+// program sees the scene's bounds centred and about one unit in size, so float32 keeps its
+// digits and its range for scenes far from (0,0,0) and for solids of any size (t, u v w and
+// normals do not change under this similarity; Z is scaled back by u_length_unit).
+// newton-fd keeps world coordinates, as in the paper.
+struct Program {
+  ShaderFeatures features;
+  glm::dvec3 origin{0.0};
+  double scale = 1.0;
+  /// A world point in the program's coordinates.
+  glm::dvec3 local(const glm::dvec3& x) const { return (x - origin) / scale; }
+  /// Per solid, the corners of a convex set holding all it can hit (screen footprint).
+  std::vector<std::vector<glm::dvec3>> hit_shapes;
+  std::vector<UniformValue> uniforms;
+};
+
+Program build_program(const std::vector<Solid>& solids, Method method, const MethodOptions& options,
+                      const std::string& solids_path, bool single, ShaderFeatures variant,
+                      const gl::StopToken& stop) {
+  Program prog;
+  prog.features = std::move(variant);
+  ShaderFeatures& f = prog.features;
+  const bool fd = method == Method::NewtonFd;
+  f.derivatives = !fd;
+  // Bounding boxes skip the solver for rays that miss them; the planes clip needs no such
+  // test (a ray that misses the polytope leaves the plane loop early anyway).
+  f.bounds = !fd && method != Method::Planes;
+  std::vector<Bounds> bounds;
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const Solid& s : solids) {
+    bounds.push_back(sampled_bounds(s, stop));
+    lo = glm::min(lo, bounds.back().lo);
+    hi = glm::max(hi, bounds.back().hi);
+  }
+  if (!fd) {
+    prog.origin = 0.5 * (lo + hi);
+    const glm::dvec3 extent = hi - lo;
+    const double size = std::max({extent.x, extent.y, extent.z});
+    if (std::isfinite(size) && size > 0.0) prog.scale = size;
+  }
+  std::vector<FaceAnalysis> faces;
+  if (method == Method::Planes || method == Method::Newton || method == Method::March)
+    for (const Solid& s : solids) faces.push_back(analyze_faces(s, stop));
+  if (method == Method::Newton || method == Method::March) {
+    f.curved_flags = true;
+    f.face_bounds = true;
+    for (const FaceAnalysis& a : faces) f.curved.push_back(!a.convex_faceted);
+  }
+  std::vector<double> planes;
+  std::vector<int> plane_faces;
+  if (options.double_precision && method != Method::Planes)
+    throw UserError("method_options.precision",
+                    "\"double\" is implemented for planes (the closed form); " + to_string(method) +
+                        " evaluates the weight expressions, and GLSL has no fp64 sin, cos, exp or pow",
+                    "not_renderable");
+  if (method == Method::Planes) {
+    f.planes = true;
+    f.fp64 = options.double_precision;
+    for (std::size_t i = 0; i < solids.size(); ++i) {
+      if (!faces[i].convex_faceted)
+        throw UserError(single ? solids_path : solids_path + "[" + std::to_string(i) + "]",
+                        "planes needs a convex faceted solid: " + faces[i].reason, "not_renderable");
+      f.plane_counts.push_back(faces[i].planes.size());
+      for (const FacePlane& p : faces[i].planes) {
+        planes.insert(planes.end(), {p.normal.x, p.normal.y, p.normal.z, (p.offset - glm::dot(p.normal, prog.origin)) / prog.scale});
+        plane_faces.push_back(p.face);
+      }
+    }
+    if (f.fp64) {
+      prog.uniforms.push_back(doubles("u_planes", 4, std::move(planes)));
+    } else {
+      prog.uniforms.push_back(floats("u_planes", 4, std::vector<float>(planes.begin(), planes.end())));
+    }
+    prog.uniforms.push_back(ints("u_plane_face", 1, std::move(plane_faces)));
+  }
+  if (f.bounds || f.planes)  // what each solid's program can hit: its polytope, or its box
+    for (std::size_t i = 0; i < solids.size(); ++i)
+      prog.hit_shapes.push_back(f.planes ? polytope_corners(faces[i].planes, bounds[i]) : bounds[i].corners());
+  std::vector<float> points, colors, blo, bhi;
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    for (const glm::dvec3& p : solids[i].points) append(points, prog.local(p));
+    append(colors, solids[i].color);
+    append(blo, prog.local(bounds[i].lo));
+    append(bhi, prog.local(bounds[i].hi));
+  }
+  prog.uniforms.push_back(floats("u_points", 3, std::move(points)));
+  prog.uniforms.push_back(floats("u_colors", 3, std::move(colors)));
+  if (f.bounds) {
+    prog.uniforms.push_back(floats("u_bounds_lo", 3, std::move(blo)));
+    prog.uniforms.push_back(floats("u_bounds_hi", 3, std::move(bhi)));
+  }
+  if (f.face_bounds) {  // per parameter face, so a face system whose box the ray misses is skipped
+    std::vector<float> flo, fhi;
+    for (const Solid& s : solids)
+      for (const Bounds& b : all_face_bounds(s, stop)) {
+        append(flo, prog.local(b.lo));
+        append(fhi, prog.local(b.hi));
+      }
+    prog.uniforms.push_back(floats("u_face_lo", 3, std::move(flo)));
+    prog.uniforms.push_back(floats("u_face_hi", 3, std::move(fhi)));
+  }
+  return prog;
+}
+
+void add_method_uniforms(const MethodOptions& o, std::vector<UniformValue>& out) {
+  out.push_back(floats("u_delta", 1, {static_cast<float>(o.delta)}));
+  out.push_back(ints("u_max_iterations", 1, {o.max_iterations}));
+  out.push_back(ints("u_march_steps", 1, {o.steps}));
+}
+
+// Tiles of roughly equal cost (tens of ms on llvmpipe at most): a cheap method's frame
+// splits into fewer, so less time goes to waiting between tiles.
+int tile_size_for(Method method) {
+  switch (method) {
+    case Method::Planes: return 2048;
+    case Method::Newton: return 512;
+    default: return 256;
+  }
+}
+
+void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog,
+                 const gl::StopToken& stop) {
+  plan.method = method;
+  plan.fragment_source = assemble_fragment_program(solids, method, prog.features, stop);
+  constexpr std::size_t kMaxProgramBytes = 96u << 10;  // compile time grows with it (57 KiB: ~15 s on llvmpipe)
+  if (plan.fragment_source.size() > kMaxProgramBytes)
+    throw UserError("solids", "the weight expressions generate " + std::to_string(plan.fragment_source.size() >> 10) +
+                                  " KiB of GLSL (limit " + std::to_string(kMaxProgramBytes >> 10) +
+                                  " KiB); simplify them", "not_renderable");
+  plan.vertex_source = vertex_program(solids, method, prog.features, stop);
+  plan.rasterized = method_info(method).rasterized;
+  plan.instances = plan.rasterized ? static_cast<int>(solids.size()) : 1;
+  plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
+  plan.uniforms.insert(plan.uniforms.end(), prog.uniforms.begin(), prog.uniforms.end());
+}
+
+}  // namespace
+
+RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop) {
+  RenderPlan plan;
+  const Method method = resolve_method(scene.method, scene.solids, stop);
+  const ResolvedCamera cam = resolve_camera(scene);
+  gl::throw_if_stopped(stop);
+  ShaderFeatures variant;
+  variant.orthographic = cam.projection == Projection::Orthographic;
+  // Only newton reads ENDS_MAY_BE_INSIDE: other programs keep one text for every camera.
+  if (method == Method::Newton) variant.ends_may_be_inside = false;
+  for (const Solid& s : scene.solids) {
+    if (method != Method::Newton) break;
+    const Bounds b = sampled_bounds(s, stop);
+    variant.ends_may_be_inside = variant.ends_may_be_inside || segment_ends_may_lie_in(cam, b.lo, b.hi);
+  }
+  variant.samples_per_axis = static_cast<int>(std::lround(std::sqrt(double(scene.image.samples))));
+  variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
+  variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit | kOutZ)) != 0;
+  variant.write_intervals = (outputs & kOutIntervals) != 0;
+  variant.want_normal = (outputs & (kOutColor | kOutColor8 | kOutColorHalf | kOutNormal)) != 0;  // shading or N
+  variant.color_unorm8 = (outputs & kOutColor8) != 0;
+  variant.color_half = (outputs & kOutColorHalf) != 0 && !variant.color_unorm8;
+  Program prog = build_program(scene.solids, method, scene.method_options, "solids", false, variant, stop);
+  set_program(plan, scene.solids, method, prog, stop);
+  plan.width = scene.image.width;
+  plan.height = scene.image.height;
+  // Every solid adds its faces to each pixel's work: a tile of many solids is cut smaller,
+  // so no single tile (which cannot be interrupted) holds the render thread for long.
+  plan.tile_size = std::max<int>(4, tile_size_for(method) / variant.samples_per_axis /
+                                        static_cast<int>(std::max<std::size_t>(1, scene.solids.size())));
+  plan.outputs = outputs;
+  plan.flip_rows = true;
+  if (!prog.hit_shapes.empty() && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);
+  auto& u = plan.uniforms;
+  u.push_back(ints("u_size", 2, {plan.width, plan.height}));
+  u.push_back(floats("u_eye", 3, vec3f(prog.local(cam.eye))));
+  u.push_back(floats("u_forward", 3, vec3f(cam.forward)));
+  u.push_back(floats("u_right", 3, vec3f(cam.right)));
+  u.push_back(floats("u_up", 3, vec3f(cam.up)));
+  // Perspective extents are slopes (at distance 1); orthographic ones are lengths.
+  const double extent_unit = variant.orthographic ? prog.scale : 1.0;
+  u.push_back(floats("u_extent", 2, {static_cast<float>(cam.extent_x / extent_unit),
+                                     static_cast<float>(cam.extent_y / extent_unit)}));
+  u.push_back(floats("u_far", 1, {static_cast<float>(cam.far / prog.scale)}));
+  u.push_back(floats("u_length_unit", 1, {static_cast<float>(prog.scale)}));
+  const glm::dvec4& bg = scene.image.background;
+  u.push_back(floats("u_background", 4, {float(bg.r), float(bg.g), float(bg.b), float(bg.a)}));
+  // Default light: from the upper left, behind the eye.
+  glm::dvec3 light = glm::normalize(
+      scene.light.direction.value_or(cam.forward + 0.45 * cam.right - 0.6 * cam.up));
+  u.push_back(floats("u_light_dir", 3, vec3f(light)));
+  add_method_uniforms(scene.method_options, u);
+  if (plan.rasterized) {
+    const int n = scene.method_options.tessellation;
+    u.push_back(ints("u_tessellation", 1, {n}));
+    plan.vertex_count = 36 * n * n;  // 6 faces x N² quads x 2 triangles x 3 corners
+  }
+  return plan;
+}
+
+RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& stop) {
+  RenderPlan plan;
+  const std::vector<Solid> solids{request.solid};
+  const Method method = resolve_intersect_method(request.method, request.solid, stop);
+  if (method_info(method).rasterized)
+    throw UserError("method", to_string(method) + " rasterizes camera images and cannot trace given segments",
+                    "not_renderable");
+  ShaderFeatures variant;
+  variant.segment_mode = true;
+  variant.want_normal = false;
+  Program prog = build_program(solids, method, request.method_options, "solid", true, variant, stop);
+  set_program(plan, solids, method, prog, stop);
+  const int n = static_cast<int>(request.segments.size());
+  plan.width = std::min(n, 1024);
+  plan.height = (n + plan.width - 1) / plan.width;
+  plan.flip_rows = false;
+  plan.outputs = kOutDepth | kOutNormal | kOutEntry | kOutExit | kOutIntervals;
+  plan.segment_p.assign(static_cast<std::size_t>(plan.width) * plan.height * 4, 0.0f);
+  plan.segment_q = plan.segment_p;
+  for (int i = 0; i < n; ++i) {
+    auto p = vec3f(prog.local(request.segments[i].p)), q = vec3f(prog.local(request.segments[i].q));
+    std::copy(p.begin(), p.end(), plan.segment_p.begin() + 4 * i);
+    std::copy(q.begin(), q.end(), plan.segment_q.begin() + 4 * i);
+  }
+  auto& u = plan.uniforms;
+  u.push_back(ints("u_size", 2, {plan.width, plan.height}));
+  u.push_back(floats("u_background", 4, {0, 0, 0, 0}));
+  u.push_back(floats("u_forward", 3, {0, 0, -1}));
+  u.push_back(floats("u_right", 3, {1, 0, 0}));
+  u.push_back(floats("u_up", 3, {0, 1, 0}));
+  u.push_back(floats("u_light_dir", 3, {0, 0, -1}));
+  add_method_uniforms(request.method_options, u);
+  return plan;
+}
+
+}  // namespace tpps

@@ -1,0 +1,76 @@
+#pragma once
+// RenderPlan: everything derived once per request on the CPU — program source (the cache
+// key), uniform values, target size, and (intersect mode) the segments to trace.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "renderer/geometry/camera.h"
+#include "renderer/scene/scene.h"
+#include "renderer/geometry/screen_footprint.h"
+#include "renderer/core/stop_token.h"
+
+namespace tpps {
+
+/// A uniform by name: `count` elements of `components` floats (or ints) each.
+struct UniformValue {
+  std::string name;
+  bool is_int = false;
+  bool is_double = false;  // fp64 uniforms (dvec*), from `doubles`
+  int components = 1;  // 1..4
+  std::vector<float> floats;
+  std::vector<int> ints;
+  std::vector<double> doubles;
+};
+
+/// Which read-back channels a caller needs; the program variant writes no more than these
+/// (WANT_NORMAL, WANT_PARAMS, WRITE_DATA, ...) and the driver draws into and reads only their targets.
+enum OutputMask : unsigned {
+  kOutColor = 1u << 0,   // R G B A
+  kOutDepth = 1u << 1,   // Z, t_in, t_out, solid
+  kOutNormal = 1u << 2,  // N.xyz, iterations
+  kOutEntry = 1u << 3,   // uvw at entry, entry face
+  kOutExit = 1u << 4,    // uvw at exit, exit face
+  kOutIntervals = 1u << 5,  // intervals 2..4 and the interval count (two targets)
+  kOutAll = 63u,           // the six float groups above
+  kOutColor8 = 1u << 6,    // R G B A as 8-bit unsigned (PNG), rounded on the GPU exactly as encode_png rounds floats
+  kOutColorHalf = 1u << 7, // R G B A as half floats (EXR)
+  kOutZ = 1u << 8,         // Z alone, one float per pixel (EXR)
+};
+
+/// A draw, ready for a backend.
+struct RenderPlan {
+  std::string fragment_source;
+  std::string vertex_source;
+  std::uint64_t program_key = 0;  // source hash: equal sources share a compiled program
+  int width = 0, height = 0;
+  std::vector<UniformValue> uniforms;
+  /// Intersect mode: segment P and Q per texel, RGBA float rows from the bottom (GL order).
+  std::vector<float> segment_p, segment_q;
+  bool flip_rows = true;  // images: row 0 at the top; intersect mode keeps GL order
+  unsigned outputs = kOutAll;
+  /// The render may stop between tiles (cancel, deadline); each tile also waits for the
+  /// GPU, so cheap methods get larger tiles (plan_render picks by method).
+  int tile_size = 256;
+  Method method = Method::NewtonFd;
+  /// Ray methods draw their footprint polygon (or one full-viewport triangle) per tile; a
+  /// rasterized method (tessellate) draws `vertex_count` vertices for each of `instances`
+  /// solids, in two depth passes.
+  bool rasterized = false;
+  int vertex_count = 3, instances = 1;
+  /// Camera images of ray methods with bounds (or planes): only pixels inside it can meet a
+  /// solid; the rest is cleared to the miss values (what main.glsl writes there). Unset: the
+  /// whole image (intersect mode, newton-fd, an eye at a solid's bounds).
+  std::optional<ScreenFootprint> footprint;
+};
+
+/// Plan for an image of `scene`; `outputs` selects the channels to read back. Planning polls
+/// `stop` (sample grids, code generation) and throws gl::DrawCancelled when it says stop.
+RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop = {});
+
+/// Plan that traces each segment of `request` in its own fragment (the same program as a
+/// render of that solid, in segment mode). Segment i sits at texel (i % width, i / width).
+RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& stop = {});
+
+}  // namespace tpps

@@ -1,0 +1,54 @@
+#include "renderer/scene/methods.h"
+
+#include "renderer/core/error.h"
+#include "renderer/geometry/face_planes.h"
+#include "renderer/scene/scene.h"
+
+namespace tpps {
+
+const std::vector<MethodInfo>& methods() {
+  static const std::vector<MethodInfo> table = {
+      {Method::Auto, "auto", "", {}, true, "picks the best available method for the scene", false},
+      {Method::NewtonFd, "newton-fd", "method_newton_fd.glsl", {}, true,
+       "the paper's method: six face systems, Newton with a finite-difference Jacobian", false},
+      {Method::Newton, "newton", "method_newton.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
+       "Newton with the analytic Jacobian and watertight face borders", false},
+      {Method::Planes, "planes", "method_planes.glsl", {}, true,
+       "closed-form clipping against face planes (convex faceted solids)", false},
+      {Method::March, "march", "method_march.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
+       "robust marching with bisection (curvilinear, non-convex; all intervals)", false},
+      {Method::Tessellate, "tessellate", "method_tessellate.glsl", {}, true,
+       "baseline: faces cut into N x N quads (method_options.tessellation), rasterized with a depth test", true},
+      {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)", false},
+  };
+  return table;
+}
+
+const MethodInfo& method_info(Method method) {
+  for (const MethodInfo& m : methods())
+    if (m.method == method) return m;
+  throw InternalError("unknown method enum");
+}
+
+std::string to_string(Method method) { return method_info(method).name; }
+
+std::string available_method_names() {
+  std::string out;
+  for (const MethodInfo& m : methods())
+    if (m.available) out += (out.empty() ? "" : ", ") + m.name;
+  return out;
+}
+
+Method resolve_method(Method requested, const std::vector<Solid>& solids, const gl::StopToken& stop) {
+  if (requested != Method::Auto) return requested;
+  for (const Solid& s : solids)
+    if (!analyze_faces(s, stop).convex_faceted) return Method::Newton;
+  return Method::Planes;
+}
+
+Method resolve_intersect_method(Method requested, const Solid& solid, const gl::StopToken& stop) {
+  if (requested != Method::Auto) return requested;
+  return analyze_faces(solid, stop).convex_faceted ? Method::Planes : Method::March;
+}
+
+}  // namespace tpps
