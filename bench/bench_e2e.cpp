@@ -97,7 +97,7 @@ nlohmann::json encoder_rows(RenderDevice& device, const std::string& examples, c
   for (const char* format : {"png", "exr"}) {
     request["image"]["format"] = format;
     const Scene scene = parse_scene(request);
-    const RenderedFrame drawn = draw_prepared(device, prepare_render(scene));
+    const RenderedFrame drawn = draw_frame(device, prepare_render(scene));
     const std::vector<std::string> names = std::string(format) == "png" ? std::vector<std::string>{"fast", "small"}
                                                                         : std::vector<std::string>{"none", "rle", "zips", "zip", "piz"};
     for (const std::string& c : names) {

@@ -16,7 +16,7 @@
 #include "bench/bench_null.h"
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
-#include "renderer/geometry/face_planes.h"
+#include "renderer/geometry/solid_facts.h"
 #include "renderer/image/image_encode.h"
 #include "renderer/gl/render_device.h"
 #include "renderer/plan/render_plan.h"
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     json base = json::parse(in);
-    const bool faceted = tpps::analyze_faces(tpps::parse_scene(base).solids[0]).convex_faceted;
+    const bool faceted = tpps::solid_facts(tpps::parse_scene(base).solids[0], false).faces.convex_faceted;
     for (const Config& c : configs(faceted, quick)) {
       if (!wanted(c)) continue;
       // Accuracy once per configuration, at a fixed resolution, against the oracle.
@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
       }
       for (auto [w, h] : sizes) {
         tpps::Scene s = tpps::parse_scene(scene_with(base, c, w, h));
-        tpps::RenderPlan plan = tpps::plan_render(s, tpps::kOutColor);
+        tpps::RenderPlan plan = tpps::plan_render(tpps::resolve_scene(s), tpps::kOutColor);
         if (c.method == "null") plan = tpps::bench::null_plan(std::move(plan));
         tpps::DrawResult first = device.draw(plan);  // compiles (or hits the cache)
         std::vector<double> render, readback;

@@ -1,23 +1,10 @@
 #include "cli/batch_manifest.h"
 
+#include "renderer/core/hash.h"
+
 #include <cstdio>
 
 namespace tpps::cli {
-
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t seed) {
-  std::uint64_t h = seed;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-std::string hex64(std::uint64_t value) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(value));
-  return buf;
-}
 
 std::string request_hash(const nlohmann::json& request, std::string_view format) {
   std::string key = std::string("tpps ") + TPPS_VERSION + "\n" + std::string(format) + "\n" + request.dump();

@@ -12,10 +12,6 @@
 
 namespace tpps::cli {
 
-/// 64-bit FNV-1a: cheap, stable across machines (not cryptographic; it detects accidents).
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t seed = 0xcbf29ce484222325ull);
-std::string hex64(std::uint64_t value);
-
 /// Hash of what determines an output: tpps version, output format and the canonical
 /// request JSON (nlohmann keeps object keys sorted, so key order in the file is irrelevant).
 std::string request_hash(const nlohmann::json& request, std::string_view format);

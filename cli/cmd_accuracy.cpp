@@ -7,7 +7,7 @@
 #include "cli/scene_set.h"
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
-#include "renderer/geometry/face_planes.h"
+#include "renderer/geometry/solid_facts.h"
 #include "renderer/image/image_encode.h"
 #include "renderer/scene/scene_json.h"
 
@@ -52,7 +52,7 @@ int run_accuracy_command(const AccuracyArgs& a) {
   options.heatmap = !a.heatmap.empty();
   RenderDevice device(backend_options(a.backend));
   bool faceted = true;
-  for (const Solid& s : scene.solids) faceted = faceted && analyze_faces(s).convex_faceted;
+  for (const Solid& s : scene.solids) faceted = faceted && solid_facts(s, false).faces.convex_faceted;
   if (!faceted || a.against == "reference") {  // curved or non-convex: the CPU reference
     const CurvedAccuracy curved = run_curved_accuracy(device, scene, scene.method, a.depth_relative);
     const std::string text = curved_accuracy_json(curved).dump(2) + "\n";

@@ -248,22 +248,13 @@ class BatchRun {
     first_start();
     try {
       const Scene scene = parse_scene(jobs_[i].request);
-      PreparedRender prepared = prepare_render(scene);
-      std::function<RenderedFrame()> frame;
-      if (prepared.plan) {
-        auto draw = std::make_shared<std::future<DrawResult>>(device().submit(std::move(*prepared.plan)));
-        frame = [draw, method = prepared.method, plan_ms = prepared.plan_ms] {
-          DrawResult d = draw->get();
-          return RenderedFrame{std::move(d.frame), std::move(d.stats), method, plan_ms};
-        };
-      } else {
-        auto done = std::make_shared<RenderedFrame>(draw_prepared(device(), std::move(prepared)));
-        frame = [done] { return std::move(*done); };
-      }
+      PreparedFrame prepared = prepare_render(scene);
+      // Queued on the render thread; this thread goes on to the next job while it draws.
+      auto frame = std::make_shared<std::future<RenderedFrame>>(submit_frame(device(), std::move(prepared)));
       const std::string path = (fs::path(args_.output_dir) / outcomes_[i].output).string();
       f.written = std::async(std::launch::async, [frame = std::move(frame), image = scene.image, path] {
         Written w;
-        RenderOutput out = encode_rendered(frame(), image);
+        RenderOutput out = encode_rendered(frame->get(), image);
         w.stats = out.stats;
         w.encode_ms = out.encode_ms;
         const auto w0 = Clock::now();

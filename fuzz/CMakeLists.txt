@@ -31,6 +31,7 @@ add_library(tpps_parse_core STATIC
   ${TPPS_ROOT}/renderer/geometry/solid_checks.cpp
   ${TPPS_ROOT}/renderer/scene/methods.cpp
   ${TPPS_ROOT}/renderer/geometry/face_planes.cpp
+  ${TPPS_ROOT}/renderer/geometry/solid_facts.cpp
   ${TPPS_EXPR_SOURCES})
 target_include_directories(tpps_parse_core PUBLIC ${TPPS_ROOT})
 target_link_libraries(tpps_parse_core PUBLIC nlohmann_json::nlohmann_json glm::glm)

@@ -1,8 +1,9 @@
 # tpps_core: the renderer library (no I/O beyond GL and in-memory encoding, no argv, no HTTP).
 # One folder per stage (README "Architecture"): scene/ (schema, parsing), geometry/ (facts about
 # solids, camera, footprint), plan/ (program text and uniforms), gl/ (context, driver, device),
-# image/ (frames and encoders), mesh/, reference/ (CPU curvilinear reference), api/ (what the
-# CLI and the server call).
+# image/ (frames and encoders), mesh/, reference/ (CPU curvilinear reference), resolve/ (a
+# request turned once into facts, method and camera), api/ (the frame producer and what the
+# CLI and the server call). The oracle, the accuracy tools and the peer are libraries above it.
 file(GLOB TPPS_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
@@ -12,8 +13,8 @@ file(GLOB TPPS_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/resolve/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/api/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
 add_library(tpps_core STATIC ${TPPS_CORE_SOURCES})
 if(TPPS_SANITIZE)  # platform.cpp then pins the GL libraries, so LeakSanitizer can name their frames
@@ -31,6 +32,16 @@ if(OSMESA_FOUND)
 endif()
 file(GLOB TPPS_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
 tpps_embed_files(tpps_core shaders FILES ${TPPS_SHADERS})
-add_subdirectory(oracle)
-target_link_libraries(tpps_core PUBLIC tpps_oracle)
+add_subdirectory(oracle)  # tpps_oracle, and tpps_oracle_methods: the oracle linked whole
+
+# tpps_accuracy: accuracy reports, stability families and the strict yardstick (they judge the
+# methods against the oracle and the CPU reference).
+file(GLOB TPPS_ACCURACY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/*.cpp)
+add_library(tpps_accuracy STATIC ${TPPS_ACCURACY_SOURCES})
+target_link_libraries(tpps_accuracy PUBLIC tpps_core tpps_oracle_methods)
+
+# tpps_renderer: what programs link — the core with every method registered, and the
+# accuracy tools.
+add_library(tpps_renderer INTERFACE)
+target_link_libraries(tpps_renderer INTERFACE tpps_core tpps_oracle_methods tpps_accuracy)
 add_subdirectory(peer)

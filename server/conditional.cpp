@@ -1,20 +1,15 @@
 #include "server/conditional.h"
 
+#include "renderer/core/hash.h"
+
 #include <cstdint>
 #include <cstdio>
 
 namespace tpps::server {
 
 std::string strong_etag(std::string_view key) {
-  std::uint64_t a = 1469598103934665603ull, b = 0x6c62272e07bb0142ull;  // two offsets: 128 bits
-  for (unsigned char c : key) {
-    a = (a ^ c) * 1099511628211ull;
-    b = (b ^ c) * 1099511628211ull;
-    b ^= b >> 29;
-  }
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "\"%016llx%016llx\"", static_cast<unsigned long long>(a), static_cast<unsigned long long>(b));
-  return buf;
+  const std::array<std::uint64_t, 2> d = digest128({key});
+  return "\"" + hex64(d[0]) + hex64(d[1]) + "\"";
 }
 
 namespace {

@@ -226,7 +226,7 @@ void render_json(Service& s, const httplib::Request& req, httplib::Response& res
   const auto start = Clock::now();
   auto job = std::make_shared<Job>();
   const int budget_ms = set_deadline(s, req, *job);
-  auto prepared = std::make_shared<PreparedRender>();
+  auto prepared = std::make_shared<PreparedFrame>();
   try {
     *prepared = prepare_render(*scene, {&job->cancel, job->deadline});
   } catch (const gl::DrawCancelled& e) {
@@ -234,7 +234,7 @@ void render_json(Service& s, const httplib::Request& req, httplib::Response& res
   }
   auto drawn = std::make_shared<RenderedFrame>();
   job->work = [prepared, drawn](RenderDevice& device, const gl::StopToken& stop) {
-    *drawn = draw_prepared(device, std::move(*prepared), stop);
+    *drawn = draw_frame(device, std::move(*prepared), stop);
   };
   run_job(s, req, job, budget_ms);
   if (job->cancel.load()) stopped(s, *job, false, budget_ms);

@@ -50,14 +50,14 @@ void main() {
   if (first_solid < 0) {
     out_color = color_output(u_background);
     if (WRITE_DATA) {
-      out_depth = vec4(positive_infinity(), -1.0, -1.0, -1.0);
-      out_normal = vec4(0.0, 0.0, 0.0, float(iterations));
-      out_entry = vec4(0.0, 0.0, 0.0, -1.0);
-      out_exit = vec4(0.0, 0.0, 0.0, -1.0);
+      out_depth = MISS_DEPTH;  // the miss values (renderer/plan/shader_interface.h)
+      out_normal = vec4(MISS_NORMAL.xyz, float(iterations));
+      out_entry = MISS_ENTRY;
+      out_exit = MISS_EXIT;
     }
     if (WRITE_INTERVALS) {
-      out_more0 = vec4(-1.0);
-      out_more1 = vec4(-1.0, -1.0, -1.0, 0.0);
+      out_more0 = MISS_MORE0;
+      out_more1 = MISS_MORE1;
     }
     return;
   }

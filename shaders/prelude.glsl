@@ -8,13 +8,13 @@
 //       solid's bounds (0..1 where the method has no bounds)
 //   vec3 method_normal(int solid, vec3 P, vec3 Q, Hit h, vec3 i, vec3 j, vec3 k)
 
-layout(location = 0) out vec4 out_color;   // R, G, B, A (A = coverage)
-layout(location = 1) out vec4 out_depth;   // Z (distance from P along the ray), t_in, t_out, solid
-layout(location = 2) out vec4 out_normal;  // world normal x, y, z; Newton iterations
-layout(location = 3) out vec4 out_entry;   // u, v, w at entry; entry face (0..5, -1 = miss)
-layout(location = 4) out vec4 out_exit;    // u, v, w at exit; exit face
-layout(location = 5) out vec4 out_more0;   // interval ends: out1, in2, out2, in3 (multi-interval methods)
-layout(location = 6) out vec4 out_more1;   // out3, in4, out4, interval count
+layout(location = LOC_COLOR) out vec4 out_color;   // R, G, B, A (A = coverage)
+layout(location = LOC_DEPTH) out vec4 out_depth;   // Z (distance from P along the ray), t_in, t_out, solid
+layout(location = LOC_NORMAL) out vec4 out_normal;  // world normal x, y, z; Newton iterations
+layout(location = LOC_ENTRY) out vec4 out_entry;   // u, v, w at entry; entry face (0..5, -1 = miss)
+layout(location = LOC_EXIT) out vec4 out_exit;    // u, v, w at exit; exit face
+layout(location = LOC_MORE0) out vec4 out_more0;   // interval ends: out1, in2, out2, in3 (multi-interval methods)
+layout(location = LOC_MORE1) out vec4 out_more1;   // out3, in4, out4, interval count
 
 uniform ivec2 u_size;          // target size in pixels
 uniform vec3 u_eye;            // camera position (perspective) or image-plane centre (ortho)

@@ -7,7 +7,8 @@
 
 #include "renderer/accuracy/trace.h"
 #include "renderer/geometry/camera.h"
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
+#include "renderer/api/frame_producer.h"
 #include "renderer/plan/render_plan.h"
 
 namespace tpps {
@@ -26,11 +27,13 @@ nlohmann::json ErrorStats::to_json() const {
 
 namespace {
 // A full render's normal and depth channels (for the normal comparison).
-Frame render_normals(RenderDevice& device, Scene scene, Method method) {
+ResolvedScene resolved_with(Scene scene, Method method) {
   scene.method = method;
-  const unsigned outputs = kOutDepth | kOutNormal;
-  if (method_info(resolve_method(method, scene.solids)).shader_file.empty()) return exact_render(scene, outputs, {});
-  return device.draw(plan_render(scene, outputs)).frame;
+  return resolve_scene(std::move(scene));
+}
+
+Frame render_normals(RenderDevice& device, const Scene& scene, Method method) {
+  return render_frame(device, resolved_with(scene, method), kOutDepth | kOutNormal).frame;
 }
 
 glm::dvec3 heat_color(const Comparison& c, const Tolerance& tol, double depth_scale) {
@@ -50,8 +53,8 @@ glm::dvec3 heat_color(const Comparison& c, const Tolerance& tol, double depth_sc
 
 AccuracyReport run_accuracy(RenderDevice& device, const Scene& scene, const AccuracyOptions& options) {
   AccuracyReport r;
-  r.method = resolve_method(options.method, scene.solids);
-  r.against = resolve_method(options.against, scene.solids);
+  r.method = resolved_with(scene, options.method).method;
+  r.against = resolved_with(scene, options.against).method;
   r.tolerance = options.tolerance;
   r.width = scene.image.width;
   r.height = scene.image.height;

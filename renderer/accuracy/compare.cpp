@@ -5,7 +5,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 
 namespace tpps {
 

@@ -8,13 +8,16 @@
 #include "renderer/accuracy/trace.h"
 #include "renderer/geometry/camera.h"
 #include "renderer/reference/curved_reference.h"
-#include "renderer/geometry/solid_checks.h"
+#include "renderer/resolve/resolved_scene.h"
 
 namespace tpps {
 
 CurvedAccuracy run_curved_accuracy(RenderDevice& device, const Scene& scene, Method method, double depth_relative) {
   CurvedAccuracy r;
-  r.method = resolve_method(method, scene.solids);
+  Scene with_method = scene;
+  with_method.method = method;
+  const ResolvedScene resolved = resolve_scene(std::move(with_method));
+  r.method = resolved.method;
   r.width = scene.image.width;
   r.height = scene.image.height;
   const PixelTrace traced = trace_pixels(device, scene, r.method);
@@ -22,10 +25,7 @@ CurvedAccuracy run_curved_accuracy(RenderDevice& device, const Scene& scene, Met
   const auto& mine = traced.hits;
   const auto ref = reference_intersect_scene(scene.solids, segments);
   double size = 0.0;
-  for (const Solid& s : scene.solids) {
-    const Bounds b = sampled_bounds(s);
-    size = std::max(size, glm::length(b.hi - b.lo));
-  }
+  for (const SolidFacts& f : resolved.facts) size = std::max(size, glm::length(f.bounds.hi - f.bounds.lo));
   for (std::size_t i = 0; i < segments.size(); ++i) {
     ++r.pixels;
     r.hits_method += mine[i].hit;

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "renderer/accuracy/trace.h"
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/oracle/polytope.h"
 
 namespace tpps {

@@ -2,7 +2,9 @@
 
 #include "renderer/geometry/camera.h"
 #include "renderer/api/render_api.h"
+#include "renderer/api/frame_producer.h"
 #include "renderer/plan/render_plan.h"
+#include "renderer/resolve/resolved_scene.h"
 
 namespace tpps {
 
@@ -30,7 +32,7 @@ std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<S
   if (segments.empty()) return best;
   for (std::size_t s = 0; s < solids.size(); ++s) {
     IntersectRequest request{solids[s], segments, method, options};
-    std::vector<SegmentHit> hits = intersect_hits(device, request);
+    std::vector<SegmentHit> hits = intersect_hits(device, resolve_intersect(std::move(request)));
     for (std::size_t i = 0; i < hits.size(); ++i) {
       const int iterations = best[i].iterations + hits[i].iterations;
       if (hits[i].hit && (!best[i].hit || hits[i].t_in < best[i].t_in)) {
@@ -45,18 +47,19 @@ std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<S
 
 PixelTrace trace_pixels(RenderDevice& device, const Scene& scene, Method method) {
   PixelTrace out;
-  const ResolvedCamera cam = resolve_camera(scene);
+  Scene with_method = scene;
+  with_method.method = method;
+  ResolvedScene resolved = resolve_scene(std::move(with_method));
+  const ResolvedCamera& cam = resolved.camera;
   out.segments.reserve(static_cast<std::size_t>(cam.width) * cam.height);
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x) out.segments.push_back(float_rounded(pixel_segment(cam, x, y)));
-  method = resolve_method(method, scene.solids);
+  method = resolved.method;
   if (!method_info(method).rasterized) {
     out.hits = trace_segments(device, scene.solids, out.segments, method, scene.method_options);
     return out;
   }
-  Scene one = scene;
-  one.method = method;
-  const Frame frame = device.draw(plan_render(one, kOutDepth | kOutNormal | kOutEntry | kOutExit)).frame;
+  const Frame frame = render_frame(device, std::move(resolved), kOutDepth | kOutNormal | kOutEntry | kOutExit).frame;
   out.hits.reserve(out.segments.size());
   for (std::size_t i = 0; i < out.segments.size(); ++i) out.hits.push_back(hit_from_frame(frame, i));
   return out;

@@ -1,25 +1,36 @@
 #pragma once
-// Methods that run on the CPU instead of in GLSL. Today: `exact`, the CGAL oracle
-// (renderer/oracle/, its own library so CGAL stays out of the GPU request path).
+// The registry of methods that run on the CPU (MethodInfo::Runs::Cpu). The core does not call
+// the libraries that implement them: each registers itself here when it is linked in (the
+// oracle registers `exact`; CMake links it whole, see renderer/oracle/CMakeLists.txt), and the
+// frame producer looks the method up. So the oracle links the core and not the other way.
+#include <functional>
 #include <vector>
 
-#include "renderer/image/frame.h"
-#include "renderer/gl/driver.h"
-#include "renderer/scene/scene.h"
+#include "renderer/core/stop_token.h"
 #include "renderer/geometry/segment_hit.h"
+#include "renderer/image/frame.h"
+#include "renderer/resolve/resolved_scene.h"
 
 namespace tpps {
 
-/// Throws UserError(kind "not_renderable", path) unless `solid` is convex and faceted
-/// (e.g. "exact needs a convex faceted solid: face v=1 is curved").
-void check_exact_applicable(const Solid& solid, const std::string& path);
+/// A CPU method's two entry points.
+struct CpuMethod {
+  Method method = Method::Exact;
+  /// A frame with the GPU path's layout for `outputs` (float groups only: kOutColor,
+  /// kOutDepth, ...); polls `stop`.
+  std::function<Frame(const ResolvedScene&, unsigned outputs, const gl::StopToken&)> render;
+  /// Each segment's answer, in order.
+  std::function<std::vector<SegmentHit>(const ResolvedIntersect&, const gl::StopToken&)> intersect;
+};
 
-/// Exact intervals of each segment with a convex faceted solid (multi-threaded).
-std::vector<SegmentHit> exact_intersect(const Solid& solid, const std::vector<Segment>& segments);
+/// Adds (or replaces) the implementation of `method.method`; called by static registrars.
+void register_cpu_method(CpuMethod method);
 
-/// A frame with the same layout as the GPU path's (RenderPlan outputs mask), from exact
-/// intersections of every pixel's ray (camera.h pixel_segment). Stops between rows when
-/// `stop` says so (throws gl::DrawCancelled).
-Frame exact_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop);
+/// The registered implementation; throws InternalError when this build links none (a
+/// program that did not link the library that provides it).
+const CpuMethod& cpu_method(Method method);
+
+/// Whether `method` runs on the CPU (the method table's runs_on).
+bool runs_on_cpu(Method method);
 
 }  // namespace tpps

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include "renderer/api/cpu_methods.h"
 #include "renderer/image/image_encode.h"
 #include "renderer/plan/render_plan.h"
 
@@ -32,51 +31,18 @@ unsigned image_outputs(const ImageOptions& image) {
   return outputs;
 }
 
-namespace {
-// The CPU methods fill float groups only: the same channels at full width.
-unsigned cpu_outputs(unsigned outputs) {
-  unsigned out = outputs & kOutAll;
-  if (outputs & (kOutColor8 | kOutColorHalf)) out |= kOutColor;
-  if (outputs & kOutZ) out |= kOutDepth;
-  return out;
-}
-
-}  // namespace
-
-PreparedRender prepare_render(const Scene& scene, const gl::StopToken& stop) {
+PreparedFrame prepare_render(const Scene& scene, const gl::StopToken& stop) {
   const auto start = Clock::now();
-  gl::throw_if_stopped(stop);
-  PreparedRender p;
-  p.method = resolve_method(scene.method, scene.solids, stop);
-  if (method_info(p.method).shader_file.empty()) p.cpu_scene = scene;  // a CPU method
-  else p.plan = plan_render(scene, image_outputs(scene.image), stop);
-  p.plan_ms = ms_since(start);
+  PreparedFrame p = prepare_frame(resolve_scene(scene, stop), image_outputs(scene.image), stop);
+  p.plan_ms = ms_since(start);  // resolving is planning too
   return p;
-}
-
-RenderedFrame draw_prepared(RenderDevice& device, PreparedRender prepared, const gl::StopToken& stop) {
-  RenderedFrame out;
-  out.method = prepared.method;
-  out.plan_ms = prepared.plan_ms;
-  if (prepared.cpu_scene) {
-    const Scene& scene = *prepared.cpu_scene;
-    const auto cpu_start = Clock::now();
-    out.frame = exact_render(scene, cpu_outputs(image_outputs(scene.image)), stop);
-    out.stats.render_ms = ms_since(cpu_start);
-    out.stats.renderer = "cpu";
-    out.stats.backend = "cpu";
-  } else {
-    DrawResult drawn = device.draw(std::move(*prepared.plan), stop);
-    out.stats = std::move(drawn.stats);
-    out.frame = std::move(drawn.frame);
-  }
-  return out;
 }
 
 RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image) {
   const auto start = Clock::now();
   RenderOutput out;
   out.method = drawn.method;
+  out.solid_methods = std::move(drawn.solid_methods);
   out.plan_ms = drawn.plan_ms;
   out.stats = std::move(drawn.stats);
   ImageMetadata meta{{"renderer", out.stats.renderer}, {"backend", out.stats.backend}, {"method", to_string(out.method)}};
@@ -89,24 +55,9 @@ RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image) {
 
 RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop) {
   const auto start = Clock::now();
-  RenderOutput out = encode_rendered(draw_prepared(device, prepare_render(scene, stop), stop), scene.image);
+  RenderOutput out = encode_rendered(draw_frame(device, prepare_render(scene, stop), stop), scene.image);
   out.total_ms = ms_since(start);
   return out;
-}
-
-std::vector<SegmentHit> intersect_hits(RenderDevice& device, const IntersectRequest& request,
-                                       const gl::StopToken& stop, std::string* renderer) {
-  const Method method = resolve_intersect_method(request.method, request.solid, stop);
-  if (method_info(method).shader_file.empty()) {
-    if (renderer) *renderer = "cpu";
-    return exact_intersect(request.solid, request.segments);
-  }
-  DrawResult drawn = device.draw(plan_intersect(request, stop), stop);
-  if (renderer) *renderer = drawn.stats.renderer;
-  std::vector<SegmentHit> hits;
-  hits.reserve(request.segments.size());
-  for (std::size_t i = 0; i < request.segments.size(); ++i) hits.push_back(hit_from_frame(drawn.frame, i));
-  return hits;
 }
 
 nlohmann::json hit_json(const SegmentHit& h) {
@@ -128,10 +79,11 @@ nlohmann::json hit_json(const SegmentHit& h) {
 nlohmann::json intersect_segments(RenderDevice& device, const IntersectRequest& request,
                                   const gl::StopToken& stop) {
   std::string renderer;
-  std::vector<SegmentHit> hits = intersect_hits(device, request, stop, &renderer);
+  const ResolvedIntersect resolved = resolve_intersect(request, stop);
+  std::vector<SegmentHit> hits = intersect_hits(device, resolved, stop, &renderer);
   nlohmann::json results = nlohmann::json::array();
   for (const SegmentHit& h : hits) results.push_back(hit_json(h));
-  return {{"method", to_string(resolve_intersect_method(request.method, request.solid))},
+  return {{"method", to_string(resolved.method)},
           {"renderer", renderer},
           {"results", std::move(results)}};
 }

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "renderer/api/frame_producer.h"
 #include "renderer/gl/render_device.h"
 #include "renderer/scene/scene.h"
 #include "renderer/geometry/segment_hit.h"
@@ -20,47 +21,23 @@ struct RenderOutput {
   DrawStats stats;
   double plan_ms = 0.0, encode_ms = 0.0, total_ms = 0.0;
   Method method = Method::NewtonFd;  // the method that ran (auto resolved)
+  std::vector<Method> solid_methods;  // per solid, what ran for it
 };
 
 /// RenderPlan::outputs for an image answer: PNG the 8-bit colour target; EXR the targets its
 /// `image.channels` come from (colour as half floats, Z alone, N + iterations, u v w + face).
 unsigned image_outputs(const ImageOptions& image);
 
-/// A render ready for the device, built on the caller's thread: the plan (GPU methods) or
-/// the scene (CPU methods).
-struct PreparedRender {
-  Method method = Method::NewtonFd;
-  std::optional<RenderPlan> plan;  // GPU methods
-  std::optional<Scene> cpu_scene;  // CPU methods (they plan nothing)
-  double plan_ms = 0.0;
-};
-
-/// Resolves the method and plans `scene` (program source, uniforms, footprint). `stop` is
-/// checked before planning (and is there for checks inside it): gl::DrawCancelled.
-PreparedRender prepare_render(const Scene& scene, const gl::StopToken& stop = {});
-
-/// A drawn frame, not yet encoded.
-struct RenderedFrame {
-  Frame frame;
-  DrawStats stats;
-  Method method = Method::NewtonFd;
-  double plan_ms = 0.0;
-};
-
-/// What runs in the render queue: draws and reads back on `device` (or runs the CPU method)
-/// and nothing else.
-RenderedFrame draw_prepared(RenderDevice& device, PreparedRender prepared, const gl::StopToken& stop = {});
+/// Resolves `scene` (resolve_scene) and prepares its frame for the image it asks for
+/// (image_outputs), on the caller's thread; draw_frame (frame_producer.h) draws it. `stop`
+/// is polled while resolving and planning (gl::DrawCancelled).
+PreparedFrame prepare_render(const Scene& scene, const gl::StopToken& stop = {});
 
 /// Encodes a drawn frame as `image` says (format, channels, compression): the caller's thread.
 RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image);
 
-/// prepare_render, draw_prepared and encode_rendered in one call (CLI, tests).
+/// prepare_render, draw_frame and encode_rendered in one call (CLI, tests).
 RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop = {});
-
-/// Each segment's answer from the request's method (GPU: one fragment per segment, the
-/// same program as render; CPU methods directly). `renderer` receives GL_RENDERER or "cpu".
-std::vector<SegmentHit> intersect_hits(RenderDevice& device, const IntersectRequest& request,
-                                       const gl::StopToken& stop = {}, std::string* renderer = nullptr);
 
 /// One result object of the intersect answer.
 nlohmann::json hit_json(const SegmentHit& hit);

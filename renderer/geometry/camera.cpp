@@ -21,7 +21,7 @@ glm::dvec3 right_of(const glm::dvec3& forward, glm::dvec3 up) {
 }
 }  // namespace
 
-ResolvedCamera resolve_camera(const Scene& scene) {
+ResolvedCamera resolve_camera(const Scene& scene, const std::vector<Bounds>& solid_bounds) {
   const CameraRequest& req = scene.camera;
   ResolvedCamera cam;
   cam.width = scene.image.width;
@@ -56,8 +56,8 @@ ResolvedCamera resolve_camera(const Scene& scene) {
   double half_h = std::tan(req.fov_y_deg * M_PI / 360.0);
   double far_needed = 0.0;
   double radius_needed = 0.0;
-  for (const Solid& s : scene.solids) {
-    for (const glm::dvec3& corner : sampled_bounds(s).corners()) {
+  for (const Bounds& b : solid_bounds) {
+    for (const glm::dvec3& corner : b.corners()) {
       far_needed = std::max(far_needed, glm::length(corner - cam.eye));
       radius_needed = std::max(radius_needed, glm::length(corner - cam.target));
     }

@@ -2,8 +2,11 @@
 // The camera: request -> resolved basis (defaults from the paper), and the segment P→Q of a
 // pixel. shaders/ray.glsl computes the same segment on the GPU; the CPU version exists for
 // the oracle and for documentation (api.md) and the two are tested against each other.
+#include <vector>
+
 #include <glm/vec3.hpp>
 
+#include "renderer/geometry/solid_checks.h"
 #include "renderer/scene/scene.h"
 
 namespace tpps {
@@ -19,8 +22,9 @@ struct ResolvedCamera {
 };
 
 /// Fills in the paper's defaults: target = centroid of all points, orbit radius
-/// 2·max|coordinate|, far = enough to reach past the farthest point of every solid.
-ResolvedCamera resolve_camera(const Scene& scene);
+/// 2·max|coordinate|, far = enough to reach past the farthest point of every solid's bounds
+/// (`solid_bounds`, one per solid: the resolved scene's facts; resolve_scene calls this).
+ResolvedCamera resolve_camera(const Scene& scene, const std::vector<Bounds>& solid_bounds);
 
 /// The segment for pixel (x, y), row 0 at the top; x, y are pixel indices, the ray goes
 /// through the pixel centre (x + 0.5, y + 0.5) unless sub-pixel offsets are given.

@@ -60,7 +60,7 @@ std::string planes_bound_reason(const Solid& solid, const std::vector<FacePlane>
   return "";
 }
 
-FaceAnalysis analyze(const Solid& solid, const gl::StopToken& stop) {
+FaceAnalysis analyze(const Solid& solid, const Bounds& b, const gl::StopToken& stop) {
   FaceAnalysis a;
   std::vector<glm::dvec3> uvw;
   for (int f = 0; f < 6; ++f) append_face_grid(f, uvw);
@@ -79,7 +79,6 @@ FaceAnalysis analyze(const Solid& solid, const gl::StopToken& stop) {
     }
   }
   centroid /= double(n);
-  Bounds b = sampled_bounds(solid, stop);
   size = std::max(size, glm::length(b.hi - b.lo));
   const double tol = kTolerance * size;
 
@@ -129,13 +128,9 @@ FaceAnalysis analyze(const Solid& solid, const gl::StopToken& stop) {
 }
 }  // namespace
 
-FaceAnalysis analyze_faces(const Solid& solid, const gl::StopToken& stop) {
-  static detail::SolidMemo<FaceAnalysis> memo;
-  std::string key = detail::solid_key(solid);
-  if (std::optional<FaceAnalysis> a = memo.find(key)) return *a;
-  FaceAnalysis a = analyze(solid, stop);
-  memo.put(std::move(key), a);
-  return a;
+FaceAnalysis analyze_faces(const Solid& solid, const Bounds& bounds, const gl::StopToken& stop) {
+  count_sampling(SamplingKind::Faces);
+  return analyze(solid, bounds, stop);
 }
 
 std::vector<glm::dvec3> polytope_corners(const std::vector<FacePlane>& planes, const Bounds& box) {

@@ -28,8 +28,10 @@ struct FaceAnalysis {
 };
 
 /// Samples each face on a grid; planar within 1e-9 of the solid's size; convex when every
-/// sampled boundary point lies inside every face plane. Polls `stop` (gl::DrawCancelled).
-FaceAnalysis analyze_faces(const Solid& solid, const gl::StopToken& stop = {});
+/// sampled boundary point lies inside every face plane and the planes bound `bounds` (the
+/// solid's sampled_bounds). Polls `stop` (gl::DrawCancelled). Callers go through
+/// solid_facts (solid_facts.h), which runs this once per solid.
+FaceAnalysis analyze_faces(const Solid& solid, const Bounds& bounds, const gl::StopToken& stop = {});
 
 /// Corners of the convex polytope {x : dot(normal, x) <= offset for every plane} ∩ `box`,
 /// from every triple of planes (the box's six sides among them), in double precision: what

@@ -1,6 +1,7 @@
 #include "renderer/geometry/solid_checks.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <unordered_set>
@@ -8,7 +9,6 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/core/error.h"
-#include "renderer/geometry/solid_memo.h"
 
 namespace tpps {
 
@@ -216,28 +216,24 @@ void check_points_span_3d(const Solid& solid, const std::string& path) {
                     "solid needs four points not on one plane");
 }
 
-namespace detail {
-std::string solid_key(const Solid& solid) {
-  std::string key(reinterpret_cast<const char*>(solid.points.data()), solid.points.size() * sizeof(glm::dvec3));
-  for (const expr::NodePtr& f : solid.weights) key += '\0' + expr::to_string(*f);
-  return key;
-}
-}  // namespace detail
+namespace {
+std::atomic<std::uint64_t> g_counts[3];
+}  // namespace
+
+void count_sampling(SamplingKind kind) { g_counts[static_cast<int>(kind)].fetch_add(1, std::memory_order_relaxed); }
+
+std::uint64_t sampling_count(SamplingKind kind) { return g_counts[static_cast<int>(kind)].load(std::memory_order_relaxed); }
 
 Bounds sampled_bounds(const Solid& solid, const gl::StopToken& stop) {
-  static detail::SolidMemo<Bounds> memo;
-  std::string key = detail::solid_key(solid);
-  if (std::optional<Bounds> b = memo.find(key)) return *b;
+  count_sampling(SamplingKind::Bounds);
   const std::vector<glm::dvec3> m = SolidSampler(solid).points(cube_grid_staggered(16), stop);
-  const Bounds b = grown_solid_bounds(box_of(m, 0, m.size()));
-  memo.put(std::move(key), b);
-  return b;
+  return grown_solid_bounds(box_of(m, 0, m.size()));
 }
 
-std::vector<Bounds> all_face_bounds(const Solid& solid, const gl::StopToken& stop) {
+std::vector<Bounds> all_face_bounds(const Solid& solid, const Bounds& whole, const gl::StopToken& stop) {
+  count_sampling(SamplingKind::FaceBounds);
   constexpr int n = 32;
   constexpr std::size_t per_face = (n + 1) * (n + 1);
-  const Bounds whole = sampled_bounds(solid, stop);
   std::vector<glm::dvec3> uvw;  // each face's (n+1)^2 points
   for (int face = 0; face < 6; ++face) {
     const double c = face & 1;
@@ -257,10 +253,6 @@ std::vector<Bounds> all_face_bounds(const Solid& solid, const gl::StopToken& sto
     out.push_back(b);
   }
   return out;
-}
-
-Bounds face_bounds(const Solid& solid, int face, const gl::StopToken& stop) {
-  return all_face_bounds(solid, stop).at(static_cast<std::size_t>(face));
 }
 
 }  // namespace tpps

@@ -51,14 +51,19 @@ struct Bounds {
     return c;
   }
 };
-/// The sample grids poll `stop` (throw gl::DrawCancelled when it says stop).
+/// The sample grids poll `stop` (throw gl::DrawCancelled when it says stop). Callers go
+/// through solid_facts (solid_facts.h), which runs this once per solid.
 Bounds sampled_bounds(const Solid& solid, const gl::StopToken& stop = {});
 
-/// The same for one parameter face (0..5 = u=0 ... w=1): 33×33 samples, grown by 10 % of
-/// the face's extent and 1e-6 of the solid's, so a curved face cannot bulge out of it.
-Bounds face_bounds(const Solid& solid, int face, const gl::StopToken& stop = {});
-/// All six face_bounds at once (the whole solid's bounds sampled once, not six times).
-std::vector<Bounds> all_face_bounds(const Solid& solid, const gl::StopToken& stop = {});
+/// The same for each parameter face (0..5 = u=0 ... w=1): 33×33 samples, grown by 10 % of
+/// the face's extent and 1e-6 of `whole` (the solid's sampled_bounds), so a curved face
+/// cannot bulge out of it.
+std::vector<Bounds> all_face_bounds(const Solid& solid, const Bounds& whole, const gl::StopToken& stop = {});
+
+/// Which sampling analysis ran (counted for sampling_counts(), solid_facts.h).
+enum class SamplingKind { Bounds, Faces, FaceBounds };
+void count_sampling(SamplingKind kind);
+std::uint64_t sampling_count(SamplingKind kind);
 
 /// M(u,v,w) in double precision (CPU): Σ points[i]·weights[i](u,v,w).
 glm::dvec3 evaluate_point(const Solid& solid, double u, double v, double w);

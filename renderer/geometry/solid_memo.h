@@ -1,8 +1,6 @@
 #pragma once
-// A small, thread-safe memo of per-solid sampling results (sampled_bounds, analyze_faces),
-// keyed by the solid's content: one request asks for them several times (auto's method
-// choice, the camera, the plan), and a re-render with another camera asks again. Until a
-// resolve step computes them once per scene, this keeps the sampling to once per solid.
+// A small, thread-safe memo of per-solid facts (solid_facts.h), keyed by the solid's
+// content: a re-render of the same solid with another camera or method samples nothing.
 #include <list>
 #include <mutex>
 #include <optional>

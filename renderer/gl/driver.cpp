@@ -271,11 +271,11 @@ namespace {
 // The internal format of colour location `i` for `outputs`, or 0 when the plan does not draw there.
 GLenum target_format(unsigned outputs, int i) {
   switch (i) {
-    case 0:
+    case shader::kColor:
       return (outputs & kOutColor8) ? GL_RGBA8 : (outputs & kOutColorHalf) ? GL_RGBA16F : (outputs & kOutColor) ? GL_RGBA32F : 0;
-    case 1: return (outputs & kOutDepth) ? GL_RGBA32F : (outputs & kOutZ) ? GL_R32F : 0;  // Z alone: one float
-    case 5:
-    case 6: return (outputs & kOutIntervals) ? GL_RGBA32F : 0;
+    case shader::kDepth: return (outputs & kOutDepth) ? GL_RGBA32F : (outputs & kOutZ) ? GL_R32F : 0;  // Z alone: one float
+    case shader::kMore0:
+    case shader::kMore1: return (outputs & kOutIntervals) ? GL_RGBA32F : 0;
     default: return (outputs & (1u << i)) ? GL_RGBA32F : 0;
   }
 }
@@ -351,13 +351,13 @@ void Driver::set_uniforms(GLuint program, const RenderPlan& plan) {
       }
     }
   }
-  if (GLint loc = gl_.GetUniformLocation(program, "u_seg_p"); loc >= 0) gl_.Uniform1i(loc, 0);
-  if (GLint loc = gl_.GetUniformLocation(program, "u_seg_q"); loc >= 0) gl_.Uniform1i(loc, 1);
+  if (GLint loc = gl_.GetUniformLocation(program, shader::kSegmentP); loc >= 0) gl_.Uniform1i(loc, 0);
+  if (GLint loc = gl_.GetUniformLocation(program, shader::kSegmentQ); loc >= 0) gl_.Uniform1i(loc, 1);
   check("setting uniforms");
 }
 
 void Driver::set_footprint(GLuint program, const RenderPlan& plan) {
-  const GLint count_loc = gl_.GetUniformLocation(program, "u_footprint_count");
+  const GLint count_loc = gl_.GetUniformLocation(program, shader::kFootprintCount);
   if (count_loc < 0) return;  // a rasterized method's vertex program
   std::vector<GLfloat> ndc;
   if (plan.footprint)
@@ -366,7 +366,7 @@ void Driver::set_footprint(GLuint program, const RenderPlan& plan) {
       ndc.push_back(static_cast<GLfloat>(2.0 * p.y / plan.height - 1.0));
     }
   gl_.Uniform1i(count_loc, static_cast<GLint>(ndc.size() / 2));
-  if (GLint loc = gl_.GetUniformLocation(program, "u_footprint"); loc >= 0 && !ndc.empty())
+  if (GLint loc = gl_.GetUniformLocation(program, shader::kFootprint); loc >= 0 && !ndc.empty())
     gl_.Uniform2fv(loc, static_cast<GLsizei>(ndc.size() / 2), ndc.data());
   check("setting the footprint");
 }
@@ -391,14 +391,14 @@ namespace {
 // The plan's u_background (transparent black when it has none).
 std::array<float, 4> background_of(const RenderPlan& plan) {
   for (const UniformValue& u : plan.uniforms)
-    if (u.name == "u_background" && u.floats.size() == 4) return {u.floats[0], u.floats[1], u.floats[2], u.floats[3]};
+    if (u.name == shader::kBackground && u.floats.size() == 4) return {u.floats[0], u.floats[1], u.floats[2], u.floats[3]};
   return {0, 0, 0, 0};
 }
 }  // namespace
 
 void Driver::clear_to_miss(const RenderPlan& plan) {
-  // What main.glsl writes for a segment that misses every solid's bounds (0 iterations).
-  const float inf = std::numeric_limits<float>::infinity();
+  // What main.glsl writes for a segment that misses every solid's bounds (0 iterations):
+  // shader_interface.h's miss values, colour from the plan's background.
   std::array<float, 4> bg = background_of(plan);
   if (plan.outputs & kOutColor8)  // the byte encode_png writes for it (color_output.glsl)
     for (float& c : bg) c = static_cast<float>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)) / 255.0f;
@@ -413,10 +413,8 @@ void Driver::clear_to_miss(const RenderPlan& plan) {
         c = std::ldexp(std::nearbyint(m * 2048.0f) / 2048.0f, e);
       }
     }
-  const float clear[kTargets][4] = {
-      {bg[0], bg[1], bg[2], bg[3]},
-      {inf, -1, -1, -1}, {0, 0, 0, 0}, {0, 0, 0, -1}, {0, 0, 0, -1}, {-1, -1, -1, -1}, {-1, -1, -1, 0}};
-  for (int i = 0; i < kTargets; ++i) gl_.ClearBufferfv(GL_COLOR, i, clear[i]);
+  gl_.ClearBufferfv(GL_COLOR, shader::kColor, bg.data());
+  for (int i = shader::kColor + 1; i < kTargets; ++i) gl_.ClearBufferfv(GL_COLOR, i, shader::kTargets[i].miss.data());
 }
 
 std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) {
@@ -549,17 +547,17 @@ void Driver::read_back(const RenderPlan& plan, Frame& frame) {
   };
   if (plan.outputs & kOutColor8) {
     resize_large(frame.color8, pixels * 4);
-    read(0, GL_RGBA, GL_UNSIGNED_BYTE, frame.color8.data(), w * 4);
+    read(shader::kColor, GL_RGBA, GL_UNSIGNED_BYTE, frame.color8.data(), w * 4);
   } else if (plan.outputs & kOutColorHalf) {
     resize_large(frame.color16, pixels * 4);
-    read(0, GL_RGBA, GL_HALF_FLOAT, frame.color16.data(), w * 8);
+    read(shader::kColor, GL_RGBA, GL_HALF_FLOAT, frame.color16.data(), w * 8);
   } else if (plan.outputs & kOutColor) {
     resize_large(frame.color, pixels * 4);
-    read(0, GL_RGBA, GL_FLOAT, frame.color.data(), w * 16);
+    read(shader::kColor, GL_RGBA, GL_FLOAT, frame.color.data(), w * 16);
   }
   if (plan.outputs & kOutZ) {
     resize_large(frame.z, pixels);
-    read(1, GL_RED, GL_FLOAT, frame.z.data(), w * 4);
+    read(shader::kDepth, GL_RED, GL_FLOAT, frame.z.data(), w * 4);
   }
   std::vector<float>* groups[5] = {nullptr, &frame.depth, &frame.normal, &frame.entry, &frame.exit};
   for (int i = 1; i < 5; ++i) {
@@ -572,7 +570,7 @@ void Driver::read_back(const RenderPlan& plan, Frame& frame) {
     resize_large(frame.more, pixels * 8);
     std::vector<float> rows(pixels * 4);
     for (int t = 0; t < 2; ++t) {
-      gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + 5 + t);
+      gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + shader::kMore0 + t);
       gl_.ReadPixels(0, 0, plan.width, plan.height, GL_RGBA, GL_FLOAT, rows.data());
       for (int y = 0; y < plan.height; ++y) {
         const int src_row = plan.flip_rows ? plan.height - 1 - y : y;

@@ -14,6 +14,7 @@
 #include "renderer/gl/platform.h"
 #include "renderer/gl/program_cache.h"
 #include "renderer/plan/render_plan.h"
+#include "renderer/plan/shader_interface.h"
 #include "renderer/core/stop_token.h"
 
 namespace tpps::gl {
@@ -79,7 +80,7 @@ class Driver {
   std::uint64_t use_clock_ = 0;
   GLuint vao_ = 0, fbo_ = 0;
   GLuint queries_[4] = {};  // two timestamp pairs: two tiles in flight
-  static constexpr int kTargets = 7;
+  static constexpr int kTargets = shader::kTargetCount;
   /// Target textures at target_w_ x target_h_ by (location, internal format); location -1 is
   /// the 32-bit float depth buffer (the ray parameter t of rasterized methods).
   std::map<std::pair<int, GLenum>, GLuint> textures_;

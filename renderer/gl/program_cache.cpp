@@ -15,6 +15,8 @@
 #include <mutex>
 #include <system_error>
 
+#include "renderer/core/hash.h"
+
 namespace tpps::gl {
 
 namespace fs = std::filesystem;
@@ -57,45 +59,11 @@ void configure_mesa_shader_cache() {
 
 // --- Keys and checksums ----------------------------------------------------------------
 
-namespace {
-constexpr std::uint64_t kFnvBasis = 0xcbf29ce484222325ull, kFnvPrime = 0x100000001b3ull;
-
-// FNV-1a: each step is a bijection of the state, so any one changed byte changes the result.
-std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = kFnvBasis) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * kFnvPrime;
-  return h;
-}
-
-std::uint64_t mix64(std::uint64_t z) {  // splitmix64's finalizer
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-}  // namespace
-
 ProgramKey program_key(const std::vector<std::string_view>& parts) {
-  // Two 64-bit lanes: FNV-1a, and a word-wise multiply-mix hash seeded differently.
-  std::uint64_t a = kFnvBasis, b = 0x9e3779b97f4a7c15ull;
-  for (std::string_view part : parts) {
-    const std::uint64_t length = part.size();
-    a = fnv1a(&length, sizeof length, a);
-    a = fnv1a(part.data(), part.size(), a);
-    b = mix64(b ^ length);
-    std::size_t i = 0;
-    for (; i + 8 <= part.size(); i += 8) {
-      std::uint64_t word;
-      std::memcpy(&word, part.data() + i, 8);
-      b = mix64(b ^ word) + i;
-    }
-    std::uint64_t tail = 0;
-    if (i < part.size()) std::memcpy(&tail, part.data() + i, part.size() - i);
-    b = mix64(b ^ tail ^ 0xff);
-  }
+  const std::array<std::uint64_t, 2> d = digest128(parts);
   ProgramKey key;
-  a = mix64(a);
-  std::memcpy(key.bytes.data(), &a, 8);
-  std::memcpy(key.bytes.data() + 8, &b, 8);
+  std::memcpy(key.bytes.data(), &d[0], 8);
+  std::memcpy(key.bytes.data() + 8, &d[1], 8);
   return key;
 }
 
@@ -132,7 +100,7 @@ constexpr std::uint64_t kMaxEntryBytes = 256ull << 20;  // never read more than 
 constexpr const char* kSuffix = ".tpps-program";
 constexpr const char* kTempPrefix = ".tmp-";
 
-std::uint64_t header_checksum(const Header& h) { return fnv1a(&h, offsetof(Header, header_checksum)); }
+std::uint64_t header_checksum(const Header& h) { return fnv1a64(&h, offsetof(Header, header_checksum)); }
 
 bool write_all(int fd, const void* data, std::size_t size) {
   const auto* p = static_cast<const unsigned char*>(data);
@@ -196,7 +164,7 @@ DiskProgramCache::Lookup DiskProgramCache::load(const ProgramKey& key) const {
   out.entry.binary_format = h.binary_format;
   out.entry.binary.resize(h.payload_bytes);
   if (!read_all(file.fd, out.entry.binary.data(), out.entry.binary.size())) return bad("truncated payload");
-  if (fnv1a(out.entry.binary.data(), out.entry.binary.size()) != h.payload_checksum) {
+  if (fnv1a64(out.entry.binary.data(), out.entry.binary.size()) != h.payload_checksum) {
     out.entry = {};
     return bad("payload checksum mismatch");
   }
@@ -216,7 +184,7 @@ bool DiskProgramCache::store(const ProgramKey& key, const ProgramEntry& entry) {
   std::memcpy(h.key, key.bytes.data(), sizeof h.key);
   h.binary_format = entry.binary.empty() ? 0 : entry.binary_format;
   h.payload_bytes = h.binary_format ? entry.binary.size() : 0;
-  h.payload_checksum = fnv1a(entry.binary.data(), h.payload_bytes);
+  h.payload_checksum = fnv1a64(entry.binary.data(), h.payload_bytes);
   h.header_checksum = header_checksum(h);
 
   // A name no other writer (thread or process) can hold at the same time; O_EXCL makes sure.

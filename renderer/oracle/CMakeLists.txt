@@ -5,6 +5,8 @@ file(GLOB TPPS_ORACLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(tpps_oracle STATIC ${TPPS_ORACLE_SOURCES})
 target_include_directories(tpps_oracle PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tpps_oracle PUBLIC tpps_core PRIVATE CGAL::CGAL Threads::Threads)
-# tpps_core calls the oracle (render_api) and the oracle uses core types: a static-library
-# cycle, which CMake resolves by repeating both on the link line.
-set_property(TARGET tpps_oracle APPEND PROPERTY LINK_INTERFACE_MULTIPLICITY 3)
+# The oracle registers `exact` with the core's frame producer from a static initializer
+# (register_exact.cpp) that nothing references, so programs link it whole: link
+# tpps_oracle_methods, never tpps_oracle itself (CMake refuses to mix the two).
+add_library(tpps_oracle_methods INTERFACE)
+target_link_libraries(tpps_oracle_methods INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,tpps_oracle>")

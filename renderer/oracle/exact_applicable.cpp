@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/core/error.h"
 #include "renderer/oracle/exact_polytope.h"
 #include "renderer/api/render_api.h"

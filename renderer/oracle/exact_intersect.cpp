@@ -1,5 +1,5 @@
 // Method `exact` for intersect requests: every segment clipped exactly, on all cores.
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/oracle/exact_solid.h"
 #include "renderer/oracle/parallel_chunks.h"
 

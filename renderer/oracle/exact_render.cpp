@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/geometry/camera.h"
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/oracle/exact_solid.h"
 #include "renderer/oracle/parallel_chunks.h"
 #include "renderer/plan/render_plan.h"
@@ -28,11 +28,12 @@ void check_stop(const gl::StopToken& stop) {
 }
 }  // namespace
 
-Frame exact_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop) {
+Frame exact_render(const ResolvedScene& resolved, unsigned outputs, const gl::StopToken& stop) {
+  const Scene& scene = resolved.scene;
   std::vector<std::unique_ptr<oracle::ExactSolid>> solids;
   for (std::size_t i = 0; i < scene.solids.size(); ++i)
     solids.push_back(std::make_unique<oracle::ExactSolid>(scene.solids[i], "solids[" + std::to_string(i) + "]"));
-  const ResolvedCamera cam = resolve_camera(scene);
+  const ResolvedCamera& cam = resolved.camera;
   const glm::dvec3 light =
       glm::normalize(scene.light.direction.value_or(cam.forward + 0.45 * cam.right - 0.6 * cam.up));
   const glm::dvec4& bg = scene.image.background;

@@ -5,9 +5,10 @@
 
 #include "renderer/accuracy/trace.h"
 #include "renderer/geometry/camera.h"
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/core/error.h"
 #include "renderer/reference/curved_reference.h"
+#include "renderer/resolve/resolved_scene.h"
 
 namespace tpps::peer {
 
@@ -47,7 +48,7 @@ SceneResult run_peer_scene(RenderDevice& device, const PeerScene& ps, const std:
   out.peer.bvh_seconds = peer.bvh_seconds();
 
   // The rays: pixel rays (as the GPU computes them, float-rounded) then the segments.
-  const ResolvedCamera cam = resolve_camera(ps.scene);
+  const ResolvedCamera cam = resolve_scene(ps.scene).camera;
   std::vector<Segment> pixels;
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x) pixels.push_back(float_rounded(pixel_segment(cam, x, y)));

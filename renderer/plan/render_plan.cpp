@@ -8,6 +8,7 @@
 #include "renderer/core/error.h"
 #include "renderer/geometry/face_planes.h"
 #include "renderer/plan/shader_codegen.h"
+#include "renderer/plan/shader_interface.h"
 #include "renderer/geometry/screen_footprint.h"
 #include "renderer/geometry/solid_checks.h"
 
@@ -68,9 +69,9 @@ struct Program {
   std::vector<UniformValue> uniforms;
 };
 
-Program build_program(const std::vector<Solid>& solids, Method method, const MethodOptions& options,
-                      const std::string& solids_path, bool single, ShaderFeatures variant,
-                      const gl::StopToken& stop) {
+Program build_program(const std::vector<Solid>& solids, const std::vector<const SolidFacts*>& facts, Method method,
+                      const MethodOptions& options, const std::string& solids_path, bool single,
+                      ShaderFeatures variant) {
   Program prog;
   prog.features = std::move(variant);
   ShaderFeatures& f = prog.features;
@@ -81,8 +82,8 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   f.bounds = !fd && method != Method::Planes;
   std::vector<Bounds> bounds;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
-  for (const Solid& s : solids) {
-    bounds.push_back(sampled_bounds(s, stop));
+  for (const SolidFacts* sf : facts) {
+    bounds.push_back(sf->bounds);
     lo = glm::min(lo, bounds.back().lo);
     hi = glm::max(hi, bounds.back().hi);
   }
@@ -92,13 +93,12 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
     const double size = std::max({extent.x, extent.y, extent.z});
     if (std::isfinite(size) && size > 0.0) prog.scale = size;
   }
-  std::vector<FaceAnalysis> faces;
-  if (method == Method::Planes || method == Method::Newton || method == Method::March)
-    for (const Solid& s : solids) faces.push_back(analyze_faces(s, stop));
-  if (method == Method::Newton || method == Method::March) {
+  std::vector<const FaceAnalysis*> faces;
+  for (const SolidFacts* sf : facts) faces.push_back(&sf->faces);
+  if (method_reads_face_bounds(method)) {
     f.curved_flags = true;
     f.face_bounds = true;
-    for (const FaceAnalysis& a : faces) f.curved.push_back(!a.convex_faceted);
+    for (const FaceAnalysis* a : faces) f.curved.push_back(!a->convex_faceted);
   }
   std::vector<double> planes;
   std::vector<int> plane_faces;
@@ -111,11 +111,11 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
     f.planes = true;
     f.fp64 = options.double_precision;
     for (std::size_t i = 0; i < solids.size(); ++i) {
-      if (!faces[i].convex_faceted)
+      if (!faces[i]->convex_faceted)
         throw UserError(single ? solids_path : solids_path + "[" + std::to_string(i) + "]",
-                        "planes needs a convex faceted solid: " + faces[i].reason, "not_renderable");
-      f.plane_counts.push_back(faces[i].planes.size());
-      for (const FacePlane& p : faces[i].planes) {
+                        "planes needs a convex faceted solid: " + faces[i]->reason, "not_renderable");
+      f.plane_counts.push_back(faces[i]->planes.size());
+      for (const FacePlane& p : faces[i]->planes) {
         planes.insert(planes.end(), {p.normal.x, p.normal.y, p.normal.z, (p.offset - glm::dot(p.normal, prog.origin)) / prog.scale});
         plane_faces.push_back(p.face);
       }
@@ -129,7 +129,7 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   }
   if (f.bounds || f.planes)  // what each solid's program can hit: its polytope, or its box
     for (std::size_t i = 0; i < solids.size(); ++i)
-      prog.hit_shapes.push_back(f.planes ? polytope_corners(faces[i].planes, bounds[i]) : bounds[i].corners());
+      prog.hit_shapes.push_back(f.planes ? polytope_corners(faces[i]->planes, bounds[i]) : bounds[i].corners());
   std::vector<float> points, colors, blo, bhi;
   for (std::size_t i = 0; i < solids.size(); ++i) {
     for (const glm::dvec3& p : solids[i].points) append(points, prog.local(p));
@@ -145,11 +145,13 @@ Program build_program(const std::vector<Solid>& solids, Method method, const Met
   }
   if (f.face_bounds) {  // per parameter face, so a face system whose box the ray misses is skipped
     std::vector<float> flo, fhi;
-    for (const Solid& s : solids)
-      for (const Bounds& b : all_face_bounds(s, stop)) {
+    for (const SolidFacts* sf : facts) {
+      if (!sf->face_bounds) throw InternalError("resolve_scene sampled no face bounds for " + to_string(method));
+      for (const Bounds& b : *sf->face_bounds) {
         append(flo, prog.local(b.lo));
         append(fhi, prog.local(b.hi));
       }
+    }
     prog.uniforms.push_back(floats("u_face_lo", 3, std::move(flo)));
     prog.uniforms.push_back(floats("u_face_hi", 3, std::move(fhi)));
   }
@@ -190,18 +192,19 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
 
 }  // namespace
 
-RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop) {
+RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl::StopToken& stop) {
   RenderPlan plan;
-  const Method method = resolve_method(scene.method, scene.solids, stop);
-  const ResolvedCamera cam = resolve_camera(scene);
+  const Scene& scene = resolved.scene;
+  const Method method = resolved.method;
+  const ResolvedCamera& cam = resolved.camera;
   gl::throw_if_stopped(stop);
   ShaderFeatures variant;
   variant.orthographic = cam.projection == Projection::Orthographic;
   // Only newton reads ENDS_MAY_BE_INSIDE: other programs keep one text for every camera.
   if (method == Method::Newton) variant.ends_may_be_inside = false;
-  for (const Solid& s : scene.solids) {
+  for (const SolidFacts& sf : resolved.facts) {
     if (method != Method::Newton) break;
-    const Bounds b = sampled_bounds(s, stop);
+    const Bounds& b = sf.bounds;
     variant.ends_may_be_inside = variant.ends_may_be_inside || segment_ends_may_lie_in(cam, b.lo, b.hi);
   }
   variant.samples_per_axis = static_cast<int>(std::lround(std::sqrt(double(scene.image.samples))));
@@ -211,7 +214,9 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
   variant.want_normal = (outputs & (kOutColor | kOutColor8 | kOutColorHalf | kOutNormal)) != 0;  // shading or N
   variant.color_unorm8 = (outputs & kOutColor8) != 0;
   variant.color_half = (outputs & kOutColorHalf) != 0 && !variant.color_unorm8;
-  Program prog = build_program(scene.solids, method, scene.method_options, "solids", false, variant, stop);
+  std::vector<const SolidFacts*> facts;
+  for (const SolidFacts& sf : resolved.facts) facts.push_back(&sf);
+  Program prog = build_program(scene.solids, facts, method, scene.method_options, "solids", false, variant);
   set_program(plan, scene.solids, method, prog, stop);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
@@ -235,7 +240,7 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
   u.push_back(floats("u_far", 1, {static_cast<float>(cam.far / prog.scale)}));
   u.push_back(floats("u_length_unit", 1, {static_cast<float>(prog.scale)}));
   const glm::dvec4& bg = scene.image.background;
-  u.push_back(floats("u_background", 4, {float(bg.r), float(bg.g), float(bg.b), float(bg.a)}));
+  u.push_back(floats(shader::kBackground, 4, {float(bg.r), float(bg.g), float(bg.b), float(bg.a)}));
   // Default light: from the upper left, behind the eye.
   glm::dvec3 light = glm::normalize(
       scene.light.direction.value_or(cam.forward + 0.45 * cam.right - 0.6 * cam.up));
@@ -249,17 +254,19 @@ RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken
   return plan;
 }
 
-RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& stop) {
+RenderPlan plan_intersect(const ResolvedIntersect& resolved, const gl::StopToken& stop) {
   RenderPlan plan;
+  const IntersectRequest& request = resolved.request;
   const std::vector<Solid> solids{request.solid};
-  const Method method = resolve_intersect_method(request.method, request.solid, stop);
+  const Method method = resolved.method;
+  gl::throw_if_stopped(stop);
   if (method_info(method).rasterized)
     throw UserError("method", to_string(method) + " rasterizes camera images and cannot trace given segments",
                     "not_renderable");
   ShaderFeatures variant;
   variant.segment_mode = true;
   variant.want_normal = false;
-  Program prog = build_program(solids, method, request.method_options, "solid", true, variant, stop);
+  Program prog = build_program(solids, {&resolved.facts}, method, request.method_options, "solid", true, variant);
   set_program(plan, solids, method, prog, stop);
   const int n = static_cast<int>(request.segments.size());
   plan.width = std::min(n, 1024);
@@ -275,7 +282,7 @@ RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& 
   }
   auto& u = plan.uniforms;
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
-  u.push_back(floats("u_background", 4, {0, 0, 0, 0}));
+  u.push_back(floats(shader::kBackground, 4, {0, 0, 0, 0}));
   u.push_back(floats("u_forward", 3, {0, 0, -1}));
   u.push_back(floats("u_right", 3, {1, 0, 0}));
   u.push_back(floats("u_up", 3, {0, 1, 0}));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "renderer/geometry/camera.h"
+#include "renderer/resolve/resolved_scene.h"
 #include "renderer/scene/scene.h"
 #include "renderer/geometry/screen_footprint.h"
 #include "renderer/core/stop_token.h"
@@ -65,12 +66,14 @@ struct RenderPlan {
   std::optional<ScreenFootprint> footprint;
 };
 
-/// Plan for an image of `scene`; `outputs` selects the channels to read back. Planning polls
-/// `stop` (sample grids, code generation) and throws gl::DrawCancelled when it says stop.
-RenderPlan plan_render(const Scene& scene, unsigned outputs, const gl::StopToken& stop = {});
+/// Plan for an image of a resolved scene (its facts, method and camera; nothing is sampled
+/// again); `outputs` selects the channels to read back. Planning polls `stop` (code
+/// generation) and throws gl::DrawCancelled when it says stop.
+RenderPlan plan_render(const ResolvedScene& scene, unsigned outputs, const gl::StopToken& stop = {});
 
-/// Plan that traces each segment of `request` in its own fragment (the same program as a
-/// render of that solid, in segment mode). Segment i sits at texel (i % width, i / width).
-RenderPlan plan_intersect(const IntersectRequest& request, const gl::StopToken& stop = {});
+/// Plan that traces each segment of a resolved intersect request in its own fragment (the
+/// same program as a render of that solid, in segment mode). Segment i sits at texel
+/// (i % width, i / width).
+RenderPlan plan_intersect(const ResolvedIntersect& request, const gl::StopToken& stop = {});
 
 }  // namespace tpps

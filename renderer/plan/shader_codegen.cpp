@@ -2,7 +2,9 @@
 
 #include "renderer/core/embedded.h"
 #include "renderer/core/error.h"
+#include "renderer/core/hash.h"
 #include "renderer/expr/tape.h"
+#include "renderer/plan/shader_interface.h"
 
 namespace tpps {
 
@@ -155,7 +157,11 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
 
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
                                       const ShaderFeatures& features, const gl::StopToken& stop) {
-  std::string program = shader_file("prelude.glsl") + "\n" + generate_solids_glsl(solids, features, stop) +
+  // The output interface goes right after prelude.glsl's `#version` line (its outputs use it).
+  const std::string prelude = shader_file("prelude.glsl");
+  const std::size_t version_end = prelude.find('\n') + 1;
+  std::string program = prelude.substr(0, version_end) + shader::glsl_interface() + prelude.substr(version_end) +
+                        "\n" + generate_solids_glsl(solids, features, stop) +
                         shader_file("face_param.glsl") + "\n" + shader_file("pixel_ray.glsl") + "\n" +
                         shader_file("color_output.glsl") + "\n";
   for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
@@ -170,10 +176,6 @@ std::string vertex_program(const std::vector<Solid>& solids, Method method, cons
          shader_file("tessellate.vert.glsl");
 }
 
-std::uint64_t source_hash(const std::string& source) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : source) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
+std::uint64_t source_hash(const std::string& source) { return fnv1a64(source); }
 
 }  // namespace tpps

@@ -5,7 +5,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/geometry/face_planes.h"
+#include "renderer/geometry/solid_facts.h"
 #include "renderer/reference/reference_detail.h"
 
 namespace tpps::reference::detail {
@@ -74,7 +74,7 @@ void add_unique(std::vector<Root>& roots, std::size_t first, const Root& r, doub
 }  // namespace
 
 FaceSet::FaceSet(const SolidEval& eval, const ReferenceOptions& options, double scale) : eval_(eval) {
-  const FaceAnalysis analysis = analyze_faces(eval.solid());
+  const FaceAnalysis analysis = solid_facts(eval.solid(), false).faces;
   const int n = std::clamp(options.grid, 1, 1024);
   for (int f = 0; f < 6; ++f) {
     for (int k = 0; k < 4; ++k) corner_[f][k] = eval_.point(face_uvw(f, k & 1, k >> 1));

@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/geometry/face_planes.h"
+#include "renderer/geometry/solid_facts.h"
 #include "renderer/reference/reference_detail.h"
 
 namespace tpps::reference::detail {
@@ -18,7 +18,7 @@ constexpr int kMaxIterations = 60;
 }  // namespace
 
 InsideTest::InsideTest(const SolidEval& eval, double scale) : eval_(eval), scale_(scale) {
-  const FaceAnalysis faces = analyze_faces(eval.solid());
+  const FaceAnalysis faces = solid_facts(eval.solid(), false).faces;
   convex_faceted_ = faces.convex_faceted;
   for (const FacePlane& p : faces.planes) planes_.push_back(glm::dvec4(p.normal, p.offset));
   lo_ = glm::dvec3(INFINITY);

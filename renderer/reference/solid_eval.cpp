@@ -5,7 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/reference/reference_detail.h"
-#include "renderer/geometry/solid_checks.h"
+#include "renderer/geometry/solid_facts.h"
 
 namespace tpps::reference::detail {
 
@@ -81,7 +81,7 @@ glm::dvec3 SolidEval::second(const glm::dvec3& uvw, int a) const {
 }
 
 double solid_scale(const Solid& solid) {
-  const Bounds b = sampled_bounds(solid);
+  const Bounds b = solid_facts(solid, false).bounds;
   double s = glm::length(b.hi - b.lo);
   for (const glm::dvec3& p : solid.points) s = std::max({s, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
   return s > 0.0 && std::isfinite(s) ? s : 1.0;

@@ -1,7 +1,6 @@
 #include "renderer/scene/methods.h"
 
 #include "renderer/core/error.h"
-#include "renderer/geometry/face_planes.h"
 #include "renderer/scene/scene.h"
 
 namespace tpps {
@@ -19,7 +18,8 @@ const std::vector<MethodInfo>& methods() {
        "robust marching with bisection (curvilinear, non-convex; all intervals)", false},
       {Method::Tessellate, "tessellate", "method_tessellate.glsl", {}, true,
        "baseline: faces cut into N x N quads (method_options.tessellation), rasterized with a depth test", true},
-      {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)", false},
+      {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)", false,
+       MethodInfo::Runs::Cpu},
   };
   return table;
 }
@@ -37,18 +37,6 @@ std::string available_method_names() {
   for (const MethodInfo& m : methods())
     if (m.available) out += (out.empty() ? "" : ", ") + m.name;
   return out;
-}
-
-Method resolve_method(Method requested, const std::vector<Solid>& solids, const gl::StopToken& stop) {
-  if (requested != Method::Auto) return requested;
-  for (const Solid& s : solids)
-    if (!analyze_faces(s, stop).convex_faceted) return Method::Newton;
-  return Method::Planes;
-}
-
-Method resolve_intersect_method(Method requested, const Solid& solid, const gl::StopToken& stop) {
-  if (requested != Method::Auto) return requested;
-  return analyze_faces(solid, stop).convex_faceted ? Method::Planes : Method::March;
 }
 
 }  // namespace tpps

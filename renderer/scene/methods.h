@@ -5,8 +5,6 @@
 #include <string_view>
 #include <vector>
 
-#include "renderer/core/stop_token.h"
-
 namespace tpps {
 
 enum class Method { Auto, NewtonFd, Newton, Planes, March, Exact, Tessellate };
@@ -22,22 +20,17 @@ struct MethodInfo {
   /// main, drawn over shaders/tessellate.vert.glsl) instead of tracing one segment per
   /// fragment: camera images only, no intersect.
   bool rasterized = false;
+  /// Where the method runs: a GLSL program on the render device, or a CPU method registered
+  /// by its library (renderer/api/cpu_methods.h; `exact` by the oracle). The frame producer
+  /// (renderer/api/frame_producer.h) is the one place that reads it.
+  enum class Runs { Gpu, Cpu };
+  Runs runs_on = Runs::Gpu;
 };
 
 /// Every method, in documentation order.
 const std::vector<MethodInfo>& methods();
 const MethodInfo& method_info(Method method);
 std::string to_string(Method method);
-
-/// The method that runs for `requested` on these solids (auto picks; others are themselves).
-/// auto samples the solids' faces and polls `stop` (throws gl::DrawCancelled).
-struct Solid;
-Method resolve_method(Method requested, const std::vector<Solid>& solids, const gl::StopToken& stop = {});
-
-/// The same for `tpps intersect` / POST /v1/intersect, where every interval counts: auto picks
-/// `planes` for a certified convex faceted solid and `march` (all intervals) otherwise —
-/// `newton`'s convex semantics would join the two chords of a non-convex solid into one.
-Method resolve_intersect_method(Method requested, const Solid& solid, const gl::StopToken& stop = {});
 
 /// "newton-fd, exact, ..." — the available names, for messages.
 std::string available_method_names();

@@ -2,7 +2,7 @@
 // (v, w) = (1/4, 5/11), exit on u=1 at (4/9, 52/133).
 #include <gtest/gtest.h>
 
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/oracle/exact_clip.h"
 #include "test_solids.h"
 

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/core/error.h"
 #include "renderer/api/render_api.h"
 #include "renderer/plan/render_plan.h"
@@ -30,10 +30,10 @@ Solid paper_tetrahedron() { return testing::preset_solid("tetrahedron", {0, 0, 0
 
 TEST(ExactRender, FrameLayoutMatchesTheGpuPath) {
   Scene scene = scene_of({paper_tetrahedron()}, 96, 72);
-  const Frame exact = exact_render(scene, kOutAll, {});
+  const Frame exact = exact_render(resolve_scene(scene), kOutAll, {});
   scene.method = Method::NewtonFd;
   RenderDevice device({});
-  const Frame gpu = device.draw(plan_render(scene, kOutAll)).frame;
+  const Frame gpu = device.draw(plan_render(resolve_scene(scene), kOutAll)).frame;
   ASSERT_EQ(exact.width, gpu.width);
   ASSERT_EQ(exact.height, gpu.height);
   ASSERT_EQ(exact.color.size(), gpu.color.size());
@@ -64,7 +64,7 @@ TEST(ExactRender, NearestSolidWins) {
   Solid near = paper_tetrahedron();
   Solid far = paper_tetrahedron();
   for (glm::dvec3& p : far.points) p = p * 0.5 + glm::dvec3(2.0, 1.0, 1.0);  // inside the first
-  const Frame f = exact_render(scene_of({far, near}, 48, 36), kOutDepth, {});
+  const Frame f = exact_render(resolve_scene(scene_of({far, near}, 48, 36)), kOutDepth, {});
   int hits = 0;
   for (std::size_t i = 0; i < f.depth.size(); i += 4)
     if (f.depth[i + 3] >= 0) {
@@ -78,7 +78,7 @@ TEST(ExactRender, CancelsBetweenRows) {
   std::atomic<bool> cancel{true};
   gl::StopToken stop;
   stop.cancel = &cancel;
-  EXPECT_THROW(exact_render(scene_of({paper_tetrahedron()}, 64, 64), kOutColor, stop), gl::DrawCancelled);
+  EXPECT_THROW(exact_render(resolve_scene(scene_of({paper_tetrahedron()}, 64, 64)), kOutColor, stop), gl::DrawCancelled);
 }
 
 TEST(ExactRender, CurvedSolidIsNotRenderable) {
@@ -86,7 +86,7 @@ TEST(ExactRender, CurvedSolidIsNotRenderable) {
   curved.preset.clear();
   curved.weights = {expr::parse("1-u-v-w-0.3*u*v"), expr::parse("u"), expr::parse("v"), expr::parse("w+0.3*u*v")};
   try {
-    exact_render(scene_of({paper_tetrahedron(), curved}, 8, 8), kOutColor, {});
+    exact_render(resolve_scene(scene_of({paper_tetrahedron(), curved}, 8, 8)), kOutColor, {});
     FAIL() << "expected a UserError";
   } catch (const UserError& e) {
     EXPECT_EQ(e.path(), "solids[1]");

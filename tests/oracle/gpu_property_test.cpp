@@ -9,7 +9,7 @@
 
 #include "renderer/accuracy/stability_run.h"
 #include "renderer/accuracy/trace.h"
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/oracle/polytope.h"
 #include "test_solids.h"
 

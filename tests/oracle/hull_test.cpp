@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/core/error.h"
 #include "renderer/oracle/polytope.h"
 #include "renderer/scene/presets.h"

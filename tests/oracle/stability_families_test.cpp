@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/accuracy/stability_families.h"
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 
 namespace tpps {
 namespace {

@@ -7,9 +7,10 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "renderer/resolve/resolved_scene.h"
 #include "renderer/accuracy/trace.h"
 #include "renderer/geometry/camera.h"
-#include "renderer/api/cpu_methods.h"
+#include "renderer/oracle/exact.h"
 #include "renderer/peer/embree_peer.h"
 #include "renderer/peer/peer_judge.h"
 #include "renderer/peer/peer_scenes.h"
@@ -149,7 +150,7 @@ TEST(EmbreePeer, NoParityDefectOnAnyFamily) {
   for (const std::string& family : peer_families()) {
     const PeerScene ps = random_peer_scene(family, rng, 16, 200);
     const EmbreePeer peer(ps.scene.solids[0]);
-    const ResolvedCamera cam = resolve_camera(ps.scene);
+    const ResolvedCamera cam = resolve_scene(ps.scene).camera;
     std::vector<Segment> rays = ps.segments;
     for (int y = 0; y < cam.height; ++y)
       for (int x = 0; x < cam.width; ++x) rays.push_back(float_rounded(pixel_segment(cam, x, y)));

@@ -7,7 +7,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "renderer/geometry/face_planes.h"
+#include "renderer/geometry/solid_facts.h"
 #include "renderer/reference/curved_reference.h"
 #include "renderer/reference/reference_detail.h"
 #include "tests/reference/reference_solids.h"
@@ -369,7 +369,7 @@ TEST(ReferenceHexahedron, BilinearTopClosedForm) {
   reference::detail::SolidEval e(s);
   reference::detail::FaceSet faces(e, {}, reference::detail::solid_scale(s));
   for (int f = 0; f < 6; ++f) EXPECT_TRUE(faces.bilinear(f)) << f;
-  const FaceAnalysis fa = analyze_faces(s);
+  const FaceAnalysis fa = solid_facts(s, false).faces;
   EXPECT_FALSE(fa.face_planar[5]);  // the top w=1 is a twisted bilinear patch
   auto h = [](double x, double y) { return (1 - x) * (1 - y) * 1.0 + x * (1 - y) * 1.4 + x * y * 0.7 + (1 - x) * y * 1.2; };
   for (const ReferenceOptions& o : {ReferenceOptions{}, general()}) {

@@ -34,7 +34,7 @@ void expect_footprint_invisible(json request, const std::string& method, double 
   request["method"] = method;
   request["image"]["width"] = 160;
   request["image"]["height"] = 120;
-  const RenderPlan with = plan_render(parse_scene(request), kOutAll);
+  const RenderPlan with = plan_render(resolve_scene(parse_scene(request)), kOutAll);
   ASSERT_TRUE(with.footprint.has_value()) << method;
   ASSERT_GE(with.footprint->polygon.size(), 3u) << method;
   EXPECT_LT(with.footprint->area(), max_fraction * 160 * 120) << method << ": the footprint is not in use";
@@ -81,7 +81,7 @@ TEST(FootprintRender, NothingOnScreenIsTheClearedImage) {
   request["method"] = "planes";
   request["image"]["width"] = 64;
   request["image"]["height"] = 48;
-  const RenderPlan with = plan_render(parse_scene(request), kOutAll);
+  const RenderPlan with = plan_render(resolve_scene(parse_scene(request)), kOutAll);
   ASSERT_TRUE(with.footprint.has_value());
   EXPECT_TRUE(with.footprint->polygon.empty());
   EXPECT_TRUE(with.footprint->rect.empty());

@@ -76,8 +76,8 @@ TEST(ImageOutput, EightBitColourIsTheFloatPathsBytes) {
   scenes.push_back(transparent);
   for (const json& request : scenes) {
     const Scene scene = parse_scene(request);
-    const Frame f = device().draw(plan_render(scene, kOutColor)).frame;
-    const Frame b = device().draw(plan_render(scene, kOutColor8)).frame;
+    const Frame f = device().draw(plan_render(resolve_scene(scene), kOutColor)).frame;
+    const Frame b = device().draw(plan_render(resolve_scene(scene), kOutColor8)).frame;
     ASSERT_EQ(b.color8.size(), f.color.size()) << request.dump();
     EXPECT_TRUE(b.color.empty());
     int differ = 0;
@@ -97,7 +97,7 @@ TEST(ImageOutput, PngOfRenderSceneMatchesTheGolden) {
   const Scene scene = parse_scene(tetrahedron(120, 90, "auto"));
   const RenderOutput out = render_scene(device(), scene);
   EXPECT_EQ(out.stats.readback_ms >= 0, true);
-  const Frame f = device().draw(plan_render(scene, kOutColor)).frame;
+  const Frame f = device().draw(plan_render(resolve_scene(scene), kOutColor)).frame;
   EXPECT_EQ(decode_png(out.bytes), decode_png(encode_png(f, {}, PngCompression::Small)));
 }
 
@@ -146,7 +146,7 @@ TEST(ImageOutput, ExrChannelsHaveTheDocumentedTypesAndValues) {
     EXPECT_EQ(spec.channelformat(c), colour ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT) << name;
   }
   // The float targets of the same scene: Z, N, u v w exact; colour the half of the float.
-  const Frame f = device().draw(plan_render(scene, kOutColor | kOutDepth | kOutNormal | kOutEntry)).frame;
+  const Frame f = device().draw(plan_render(resolve_scene(scene), kOutColor | kOutDepth | kOutNormal | kOutEntry)).frame;
   const char* rgba[4] = {"R", "G", "B", "A"};
   int colour_differ = 0, data_differ = 0;
   std::string first;
@@ -194,10 +194,10 @@ TEST(ImageOutput, CpuMethodEncodesEveryFormat) {
 TEST(ImageOutput, StagesSplitAcrossThreads) {
   // prepare on one thread, draw on the device, encode on another: the bytes render_scene gives.
   const Scene scene = parse_scene(tetrahedron(64, 48, "auto"));
-  PreparedRender prepared = prepare_render(scene);
+  PreparedFrame prepared = prepare_render(scene);
   ASSERT_TRUE(prepared.plan);
   EXPECT_EQ(prepared.plan->outputs, unsigned(kOutColor8));
-  RenderedFrame drawn = draw_prepared(device(), std::move(prepared));
+  RenderedFrame drawn = draw_frame(device(), std::move(prepared));
   EXPECT_EQ(drawn.frame.color8.size(), 64u * 48 * 4);
   const RenderOutput out = encode_rendered(std::move(drawn), scene.image);
   EXPECT_EQ(decode_png(out.bytes), decode_png(render_scene(device(), scene).bytes));

@@ -7,6 +7,7 @@
 #include "renderer/core/error.h"
 #include "renderer/api/render_api.h"
 #include "renderer/plan/render_plan.h"
+#include "renderer/resolve/resolved_scene.h"
 #include "renderer/scene/scene_json.h"
 
 namespace tpps {
@@ -29,7 +30,7 @@ json annulus() {
 
 std::vector<SegmentHit> run(const json& solid, const json& segments, const std::string& method) {
   json r = {{"solid", solid}, {"segments", segments}, {"method", method}};
-  return intersect_hits(device(), parse_intersect_request(r));
+  return intersect_hits(device(), resolve_intersect(parse_intersect_request(r)));
 }
 
 class EveryMethod : public ::testing::TestWithParam<std::string> {};
@@ -77,14 +78,21 @@ TEST(Methods, PlanesRefusesCurvedSolids) {
   }
 }
 
+// What auto resolves to for a scene of `solid`.
+Method auto_method(const Solid& solid) {
+  Scene scene;
+  scene.solids = {solid};
+  return resolve_scene(scene).method;
+}
+
 TEST(Methods, AutoPicksPlanesForFacetedAndNewtonForCurved) {
-  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(paper_solid(), "s", 0)}), Method::Planes);
-  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(annulus(), "s", 0)}), Method::Newton);
+  EXPECT_EQ(auto_method(parse_solid(paper_solid(), "s", 0)), Method::Planes);
+  EXPECT_EQ(auto_method(parse_solid(annulus(), "s", 0)), Method::Newton);
   json hex = json::parse(R"({"preset": "hexahedron", "points": {"A": [0,0,0], "B": [1,0,0], "C": [1,1,0],
       "D": [0,1,0], "E": [0,0,1], "F": [1,0,1], "G": [1,1,1], "H": [0,1,1]}})");
-  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(hex, "s", 0)}), Method::Planes);  // a unit cube
+  EXPECT_EQ(auto_method(parse_solid(hex, "s", 0)), Method::Planes);  // a unit cube
   hex["points"]["G"] = {1.3, 1.2, 1.4};  // bilinear faces now
-  EXPECT_EQ(resolve_method(Method::Auto, {parse_solid(hex, "s", 0)}), Method::Newton);
+  EXPECT_EQ(auto_method(parse_solid(hex, "s", 0)), Method::Newton);
 }
 
 // Two unit cubes along x; an orthographic camera looking down -z sees both.
@@ -101,7 +109,7 @@ json two_cubes(const std::string& method, int samples) {
 
 TEST(Methods, NearestSolidWins) {
   for (const char* method : {"newton-fd", "newton", "planes", "march", "tessellate"}) {
-    DrawResult r = device().draw(plan_render(parse_scene(two_cubes(method, 1)), kOutAll));
+    DrawResult r = device().draw(plan_render(resolve_scene(parse_scene(two_cubes(method, 1))), kOutAll));
     // Pixel column at x ≈ 0.75 (both cubes): the upper one (solid 1, top at z = 2) is nearer.
     const int centre = 32 * 64 + 32;
     EXPECT_EQ(static_cast<int>(r.frame.depth[4 * centre + 3]), 1) << method;
@@ -117,10 +125,10 @@ TEST(Methods, TessellateMatchesPlanesOnAFacetedSolid) {
   // Flat faces are exact at any N: the rasterized baseline must see the same surface through
   // the same pixel rays (entry and exit), apart from silhouette pixels.
   json scene = {{"solids", {paper_solid()}}, {"image", {{"width", 80}, {"height", 60}}}, {"method", "planes"}};
-  DrawResult planes = device().draw(plan_render(parse_scene(scene), kOutDepth | kOutEntry | kOutExit));
+  DrawResult planes = device().draw(plan_render(resolve_scene(parse_scene(scene)), kOutDepth | kOutEntry | kOutExit));
   scene["method"] = "tessellate";
   scene["method_options"] = {{"tessellation", 3}};
-  DrawResult tess = device().draw(plan_render(parse_scene(scene), kOutDepth | kOutEntry | kOutExit));
+  DrawResult tess = device().draw(plan_render(resolve_scene(parse_scene(scene)), kOutDepth | kOutEntry | kOutExit));
   int both = 0, differ = 0;
   for (int i = 0; i < 80 * 60; ++i) {
     const SegmentHit a = hit_from_frame(planes.frame, i), b = hit_from_frame(tess.frame, i);
@@ -144,13 +152,13 @@ TEST(Methods, PlanesClipsInDoublePrecisionWhenAsked) {
   // float32 clip misses t_in by one ulp).
   json request = {{"solid", paper_solid()}, {"segments", {{{7, 5, 4}, {0, 1, 2}}}}, {"method", "planes"},
                   {"method_options", {{"precision", "double"}}}};
-  const auto hits = intersect_hits(device(), parse_intersect_request(request));
+  const auto hits = intersect_hits(device(), resolve_intersect(parse_intersect_request(request)));
   ASSERT_TRUE(hits[0].hit);
   EXPECT_EQ(static_cast<float>(hits[0].t_in), static_cast<float>(9.0 / 22.0));
   EXPECT_EQ(static_cast<float>(hits[0].t_out), static_cast<float>(12.0 / 19.0));
   request["method"] = "newton";  // the other methods evaluate weights: no fp64 sin/cos in GLSL
   try {
-    intersect_hits(device(), parse_intersect_request(request));
+    intersect_hits(device(), resolve_intersect(parse_intersect_request(request)));
     FAIL();
   } catch (const UserError& e) {
     EXPECT_EQ(e.path(), "method_options.precision");
@@ -186,8 +194,8 @@ TEST(Methods, TessellateIsForImagesOnly) {
 }
 
 TEST(Methods, SamplesGiveFractionalCoverageAtEdges) {
-  DrawResult one = device().draw(plan_render(parse_scene(two_cubes("planes", 1)), kOutColor));
-  DrawResult aa = device().draw(plan_render(parse_scene(two_cubes("planes", 16)), kOutColor));
+  DrawResult one = device().draw(plan_render(resolve_scene(parse_scene(two_cubes("planes", 1))), kOutColor));
+  DrawResult aa = device().draw(plan_render(resolve_scene(parse_scene(two_cubes("planes", 16))), kOutColor));
   int partial = 0;
   double sum1 = 0, sum16 = 0;
   for (int i = 0; i < 64 * 64; ++i) {

@@ -19,6 +19,7 @@
 #include "renderer/scene/methods.h"
 #include "renderer/scene/presets.h"
 #include "renderer/plan/render_plan.h"
+#include "renderer/resolve/resolved_scene.h"
 #include "renderer/scene/scene_json.h"
 #include "renderer/plan/shader_codegen.h"
 #include "renderer/geometry/solid_checks.h"
@@ -154,7 +155,7 @@ TEST(PlanCost, CostlyButAllowedRequestPlansAValidProgram) {
     json j = five_point_scene({"u" + repeat("*u", factors - 1), "v", "w", "0"});
     j["method"] = "newton";
     const Scene scene = parse_scene(j);
-    const RenderPlan plan = plan_render(scene, kOutColor);
+    const RenderPlan plan = plan_render(resolve_scene(scene), kOutColor);
     EXPECT_NO_THROW(gl::validate_glsl(plan.fragment_source, true)) << factors;
     ShaderFeatures f;
     f.derivatives = true;
@@ -194,7 +195,7 @@ TEST(PlanCost, SampledBoundsAreThoseOfEvaluatePoint) {
       EXPECT_EQ(got.lo[k], expected.lo[k] - margin[k]) << name;
       EXPECT_EQ(got.hi[k], expected.hi[k] + margin[k]) << name;
     }
-    const std::vector<Bounds> faces = all_face_bounds(solid);
+    const std::vector<Bounds> faces = all_face_bounds(solid, got);
     ASSERT_EQ(faces.size(), 6u);
     for (int face = 0; face < 6; ++face) {
       Bounds f{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
@@ -211,7 +212,6 @@ TEST(PlanCost, SampledBoundsAreThoseOfEvaluatePoint) {
         EXPECT_EQ(faces[face].lo[k], f.lo[k] - fm[k]) << name << " face " << face;
         EXPECT_EQ(faces[face].hi[k], f.hi[k] + fm[k]) << name << " face " << face;
       }
-      EXPECT_EQ(face_bounds(solid, face).lo, faces[face].lo);
     }
   }
 }
@@ -219,21 +219,21 @@ TEST(PlanCost, SampledBoundsAreThoseOfEvaluatePoint) {
 TEST(PlanStop, PassedDeadlineStopsPlanning) {
   for (const char* method : {"auto", "newton", "planes", "newton-fd", "march", "tessellate"}) {
     const Scene scene = fresh_scene(method);
-    expect_stops([&] { plan_render(scene, kOutColor, passed_deadline()); }, true, std::string("plan_render ") + method);
+    expect_stops([&] { plan_render(resolve_scene(scene, passed_deadline()), kOutColor, passed_deadline()); }, true, std::string("plan_render ") + method);
   }
   IntersectRequest r;
   r.solid = fresh_scene("auto").solids[0];
   r.segments.push_back({{-1, -1, -1}, {3, 3, 3}});
-  expect_stops([&] { plan_intersect(r, passed_deadline()); }, true, "plan_intersect");
+  expect_stops([&] { plan_intersect(resolve_intersect(r, passed_deadline()), passed_deadline()); }, true, "plan_intersect");
 }
 
 TEST(PlanStop, CancelledJobStopsPlanning) {
   std::atomic<bool> cancel{true};
   const gl::StopToken stop{&cancel, std::nullopt};
   const Scene scene = fresh_scene("newton");
-  expect_stops([&] { plan_render(scene, kOutColor, stop); }, false, "plan_render");
+  expect_stops([&] { plan_render(resolve_scene(scene, stop), kOutColor, stop); }, false, "plan_render");
   cancel = false;
-  EXPECT_NO_THROW(plan_render(scene, kOutColor, stop));
+  EXPECT_NO_THROW(plan_render(resolve_scene(scene), kOutColor, stop));
 }
 
 // The loops themselves poll (not only plan_render's entry): each sampling step and the code
@@ -243,16 +243,18 @@ TEST(PlanStop, SamplingAndCodeGenerationPoll) {
   const gl::StopToken cancelled{&cancel, std::nullopt};
   const Solid solid = fresh_scene("auto").solids[0];
   expect_stops([&] { sampled_bounds(solid, passed_deadline()); }, true, "sampled_bounds");
-  expect_stops([&] { all_face_bounds(solid, cancelled); }, false, "all_face_bounds");
-  expect_stops([&] { analyze_faces(solid, passed_deadline()); }, true, "analyze_faces");
+  expect_stops([&] { all_face_bounds(solid, sampled_bounds(solid), cancelled); }, false, "all_face_bounds");
+  expect_stops([&] { analyze_faces(solid, sampled_bounds(solid), passed_deadline()); }, true, "analyze_faces");
   expect_stops([&] { check_weights_sum_to_one(solid, "solids[0]", cancelled); }, false, "check_weights_sum_to_one");
-  expect_stops([&] { resolve_method(Method::Auto, {solid}, cancelled); }, false, "resolve_method");
+  Scene one;
+  one.solids = {solid};
+  expect_stops([&] { resolve_scene(one, cancelled); }, false, "resolve_scene");
   ShaderFeatures f;
   f.derivatives = true;
   expect_stops([&] { generate_solids_glsl({solid}, f, passed_deadline()); }, true, "generate_solids_glsl");
   // Not stopped: the same calls succeed.
   cancel = false;
-  EXPECT_NO_THROW(analyze_faces(solid, cancelled));
+  EXPECT_NO_THROW(analyze_faces(solid, sampled_bounds(solid), cancelled));
   EXPECT_NO_THROW(generate_solids_glsl({solid}, f, cancelled));
 }
 

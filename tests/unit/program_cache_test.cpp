@@ -278,7 +278,7 @@ RenderPlan test_plan() {
                                     {"weights", {{"X", "u*(1+v*w/3)"}, {"Y", "v"}, {"Z", "w"}}}}}},
                       {"image", {{"width", 48}, {"height", 40}}},
                       {"method", "newton"}};
-  return plan_render(parse_scene(scene), kOutColor | kOutDepth);
+  return plan_render(resolve_scene(parse_scene(scene)), kOutColor | kOutDepth);
 }
 
 gl::PlatformOptions with_cache(const std::string& dir) {

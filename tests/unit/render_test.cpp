@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "renderer/resolve/resolved_scene.h"
 #include "renderer/geometry/camera.h"
 #include "renderer/core/error.h"
 #include "renderer/gl/glsl_validate.h"
@@ -30,7 +31,7 @@ const char* kPaperSolid = R"({"preset": "tetrahedron",
 
 TEST(Render, PaperWorkedExampleThroughGlsl) {
   json r = {{"solid", json::parse(kPaperSolid)}, {"segments", {{{7, 5, 4}, {0, 1, 2}}}}, {"method", "newton-fd"}};
-  std::vector<SegmentHit> hits = intersect_hits(device(), parse_intersect_request(r));
+  std::vector<SegmentHit> hits = intersect_hits(device(), resolve_intersect(parse_intersect_request(r)));
   ASSERT_EQ(hits.size(), 1u);
   const SegmentHit& h = hits[0];
   ASSERT_TRUE(h.hit);
@@ -52,7 +53,7 @@ TEST(Render, IntersectManySegmentsKeepsOrder) {
   for (int i = 0; i < 2500; ++i)  // more than one row of the segment texture
     segs.push_back(i % 2 ? json{{7, 5, 4}, {0, 1, 2}} : json{{20, 20, 20}, {21, 20, 20}});
   json r = {{"solid", json::parse(kPaperSolid)}, {"segments", segs}};
-  std::vector<SegmentHit> hits = intersect_hits(device(), parse_intersect_request(r));
+  std::vector<SegmentHit> hits = intersect_hits(device(), resolve_intersect(parse_intersect_request(r)));
   ASSERT_EQ(hits.size(), 2500u);
   for (int i = 0; i < 2500; ++i) {
     ASSERT_EQ(hits[i].hit, i % 2 == 1) << i;
@@ -74,7 +75,7 @@ json box_scene(const std::string& projection, int size) {
 }
 
 DrawResult draw_scene(const json& request) {
-  return device().draw(plan_render(parse_scene(request), kOutAll));
+  return device().draw(plan_render(resolve_scene(parse_scene(request)), kOutAll));
 }
 
 TEST(Render, OrthographicCoverageIsProjectedArea) {
@@ -102,7 +103,7 @@ TEST(Render, PerspectiveCentreRayMatchesCpuCamera) {
   EXPECT_NEAR(r.frame.depth[4 * centre], 9.0, 1e-4);
   // Off-centre pixel: the CPU camera's segment hits the plane z = 1 at the GPU's distance.
   Scene scene = parse_scene(request);
-  ResolvedCamera cam = resolve_camera(scene);
+  ResolvedCamera cam = resolve_scene(scene).camera;
   const int x = 120, y = 90;
   Segment s = pixel_segment(cam, x, y);
   const double t = (1.0 - s.p.z) / (s.q.z - s.p.z);
@@ -162,7 +163,7 @@ TEST(Render, ContextIsRenewedAfterManyCompiles) {
   RenderDevice renewing(gl::PlatformOptions{}, /*compiles_per_context=*/2);
   for (int i = 0; i < 5; ++i) {
     const json scene = new_program_scene(i, "newton");
-    DrawResult r = renewing.draw(plan_render(parse_scene(scene), kOutDepth));
+    DrawResult r = renewing.draw(plan_render(resolve_scene(parse_scene(scene)), kOutDepth));
     EXPECT_FALSE(r.stats.cache_hit) << i;
     EXPECT_GE(r.frame.depth[4 * (4 * 8 + 4) + 3], 0.0f) << "the centre ray hits, draw " << i;
   }
@@ -186,7 +187,7 @@ TEST(Render, CancelledBeforeFirstTile) {
   std::atomic<bool> cancel{true};
   gl::StopToken stop;
   stop.cancel = &cancel;
-  EXPECT_THROW(device().draw(plan_render(parse_scene(box_scene("orthographic", 64)), kOutColor), stop),
+  EXPECT_THROW(device().draw(plan_render(resolve_scene(parse_scene(box_scene("orthographic", 64))), kOutColor), stop),
                gl::DrawCancelled);
 }
 

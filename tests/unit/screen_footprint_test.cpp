@@ -9,7 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/geometry/camera.h"
-#include "renderer/geometry/face_planes.h"
+#include "renderer/geometry/solid_facts.h"
 #include "renderer/geometry/solid_checks.h"
 #include "renderer/scene/scene_json.h"
 #include "renderer/geometry/screen_footprint.h"
@@ -131,7 +131,7 @@ TEST(ScreenFootprint, OffScreenIsEmptyAndBehindTheEyeIsTheWholeImage) {
 TEST(PolytopeCorners, TetrahedronCornersAreItsPoints) {
   Solid tet = parse_solid(nlohmann::json::parse(
       R"({"preset": "tetrahedron", "points": {"A": [0,0,0], "B": [3,5,0], "C": [8,3,0], "D": [4,2,7]}})"), "solid", 0);
-  FaceAnalysis faces = analyze_faces(tet);
+  FaceAnalysis faces = solid_facts(tet, false).faces;
   ASSERT_TRUE(faces.convex_faceted);
   Bounds box;
   box.lo = {-0.1, -0.1, -0.1};

@@ -1,0 +1,41 @@
+#include "renderer/resolve/resolved_scene.h"
+
+namespace tpps {
+
+bool method_reads_face_bounds(Method method) { return method == Method::Newton || method == Method::March; }
+
+ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
+  gl::throw_if_stopped(stop);
+  ResolvedScene r;
+  const Method asked = scene.method;
+  // Face boxes are read by newton and march only: sampled when the request may run them.
+  const bool may_need_face_bounds = asked == Method::Auto || method_reads_face_bounds(asked);
+  bool all_convex_faceted = true;
+  std::vector<Bounds> bounds;
+  for (const Solid& s : scene.solids) {
+    r.facts.push_back(solid_facts(s, false, stop));
+    all_convex_faceted = all_convex_faceted && r.facts.back().faces.convex_faceted;
+    bounds.push_back(r.facts.back().bounds);
+  }
+  r.method = asked != Method::Auto ? asked : all_convex_faceted ? Method::Planes : Method::Newton;
+  if (may_need_face_bounds && method_reads_face_bounds(r.method))
+    for (std::size_t i = 0; i < scene.solids.size(); ++i) r.facts[i] = solid_facts(scene.solids[i], true, stop);
+  r.solid_methods.assign(scene.solids.size(), r.method);
+  r.camera = resolve_camera(scene, bounds);
+  r.scene = std::move(scene);
+  return r;
+}
+
+ResolvedIntersect resolve_intersect(IntersectRequest request, const gl::StopToken& stop) {
+  gl::throw_if_stopped(stop);
+  ResolvedIntersect r;
+  r.facts = solid_facts(request.solid, false, stop);
+  r.method = request.method != Method::Auto ? request.method
+             : r.facts.faces.convex_faceted   ? Method::Planes
+                                              : Method::March;
+  if (method_reads_face_bounds(r.method)) r.facts = solid_facts(request.solid, true, stop);
+  r.request = std::move(request);
+  return r;
+}
+
+}  // namespace tpps

@@ -1,0 +1,44 @@
+#pragma once
+// The resolve stage: after parsing, a request is turned once into what every later stage
+// reads — per solid its facts (bounds, face analysis; solid_facts.h) and the method that
+// runs for it, and the camera with its defaults filled in. Planning, the CPU methods, the
+// footprint and `auto` read these; none of them samples a solid or chooses a method again.
+#include <vector>
+
+#include "renderer/core/stop_token.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/geometry/solid_facts.h"
+#include "renderer/scene/scene.h"
+
+namespace tpps {
+
+/// A render request, resolved.
+struct ResolvedScene {
+  Scene scene;                     // as parsed (scene.method is what was asked for)
+  std::vector<SolidFacts> facts;   // per solid, in scene.solids order
+  Method method = Method::Auto;    // what runs (auto chosen; one method per scene today)
+  std::vector<Method> solid_methods;  // per solid: what ran for it (answers list it)
+  ResolvedCamera camera;
+};
+
+/// An intersect request, resolved.
+struct ResolvedIntersect {
+  IntersectRequest request;
+  SolidFacts facts;
+  Method method = Method::Auto;
+};
+
+/// Resolves `scene`: samples each solid once (memoized by content), chooses the method
+/// (auto: `planes` when every solid is certified convex faceted, else `newton`) and the
+/// camera. Polls `stop` (gl::DrawCancelled).
+ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop = {});
+
+/// The same for `tpps intersect` / POST /v1/intersect, where every interval counts: auto picks
+/// `planes` for a certified convex faceted solid and `march` (all intervals) otherwise —
+/// `newton`'s convex semantics would join the two chords of a non-convex solid into one.
+ResolvedIntersect resolve_intersect(IntersectRequest request, const gl::StopToken& stop = {});
+
+/// Whether `method`'s program reads per-face bounds (face systems skipped by box).
+bool method_reads_face_bounds(Method method);
+
+}  // namespace tpps
