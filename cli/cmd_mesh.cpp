@@ -1,4 +1,4 @@
-// `tpps mesh SCENE.json -o OUT.stl|.obj|.ply`: the solids' boundary as a triangle mesh.
+// `tpps mesh SCENE.json -o OUT.stl|.obj|.ply|.glb`: the solids' boundary as a triangle mesh.
 #include <cstdio>
 #include <iostream>
 
@@ -22,12 +22,12 @@ static void register_mesh(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "mesh",
       "Write the solids' boundary as a watertight, outward-oriented triangle mesh (CPU, double).\n"
-      "The scene may carry \"mesh\": {\"tolerance\": t, \"format\": \"stl|obj|ply\"}.\n"
+      "The scene may carry \"mesh\": {\"tolerance\": t, \"format\": \"stl|obj|ply|glb\"}.\n"
       "  tpps mesh examples/cylinder-sector.json -o sector.stl");
   cmd->add_option("scene", args->scene, "scene JSON file, or - for stdin")->required();
-  cmd->add_option("-o,--output", args->output, "output file (.stl, .obj, .ply), or - for stdout")->required();
+  cmd->add_option("-o,--output", args->output, "output file (.stl, .obj, .ply, .glb), or - for stdout")->required();
   cmd->add_option("--tolerance", args->tolerance, "chord tolerance in scene units (default 1e-4 of the diameter)");
-  cmd->add_option("--format", args->format, "stl|obj|ply (default: from the output's extension, else stl)");
+  cmd->add_option("--format", args->format, "stl|obj|ply|glb (default: from the output's extension, else stl)");
   add_set_option(*cmd, args->sets);
   cmd->add_flag("--stats", args->stats, "print vertex/triangle counts and the volume on stderr");
   cmd->callback([args, &exit_code] {
@@ -47,10 +47,10 @@ static void register_mesh(CLI::App& app, int& exit_code) {
         const auto dot = args->output.rfind('.');
         std::string ext = dot == std::string::npos ? "" : args->output.substr(dot + 1);
         for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-        if (ext == "stl" || ext == "obj" || ext == "ply") options.format = parse_mesh_format(ext, "--output");
+        if (ext == "stl" || ext == "obj" || ext == "ply" || ext == "glb") options.format = parse_mesh_format(ext, "--output");
         else if (args->output != "-")
           throw UserError("--output", "cannot tell the format from '" + args->output +
-                                          "' (use .stl, .obj or .ply, or --format)");
+                                          "' (use .stl, .obj, .ply or .glb, or --format)");
       }
       const Mesh mesh = mesh_scene(scene, options);
       const std::string bytes = encode_mesh(mesh, options.format);

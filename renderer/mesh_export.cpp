@@ -10,6 +10,7 @@
 
 #include "renderer/error.h"
 #include "renderer/json_fields.h"
+#include "renderer/mesh_glb.h"
 #include "renderer/request_fields.h"
 #include "renderer/reference/reference_detail.h"
 #include "renderer/scene_json.h"
@@ -27,10 +28,24 @@ MeshFormat parse_mesh_format(const std::string& name, const std::string& path) {
   throw UserError(path, "unknown mesh format '" + name + "' (expected " + fields::listed(names) + ")");
 }
 
-std::string to_string(MeshFormat f) { return f == MeshFormat::Stl ? "stl" : f == MeshFormat::Obj ? "obj" : "ply"; }
+std::string to_string(MeshFormat f) {
+  switch (f) {
+    case MeshFormat::Stl: return "stl";
+    case MeshFormat::Obj: return "obj";
+    case MeshFormat::Ply: return "ply";
+    case MeshFormat::Glb: return "glb";
+  }
+  return "stl";
+}
 
 const char* mesh_content_type(MeshFormat f) {
-  return f == MeshFormat::Stl ? "model/stl" : f == MeshFormat::Obj ? "model/obj" : "application/x-ply";
+  switch (f) {
+    case MeshFormat::Stl: return "model/stl";
+    case MeshFormat::Obj: return "model/obj";
+    case MeshFormat::Ply: return "application/x-ply";
+    case MeshFormat::Glb: return "model/gltf-binary";
+  }
+  return "application/octet-stream";
 }
 
 MeshOptions parse_mesh_options(const json& value) {
@@ -278,6 +293,7 @@ void put(std::string& s, T v) {
 }  // namespace
 
 std::string encode_mesh(const Mesh& mesh, MeshFormat format) {
+  if (format == MeshFormat::Glb) return encode_glb(mesh);
   std::string s;
   const auto& V = mesh.vertices;
   if (format == MeshFormat::Stl) {

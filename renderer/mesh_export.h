@@ -1,6 +1,6 @@
 #pragma once
 // Mesh export (`tpps mesh`, POST /v1/mesh): the boundary of each solid as a watertight,
-// outward-oriented triangle mesh, evaluated in double on the CPU, written as STL/OBJ/PLY.
+// outward-oriented triangle mesh, evaluated in double on the CPU, written as STL/OBJ/PLY/GLB.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -13,9 +13,10 @@
 
 namespace tpps {
 
-enum class MeshFormat { Stl, Obj, Ply };
+/// The file formats, in the order of the "format" field's choices (request_fields.cpp).
+enum class MeshFormat { Stl, Obj, Ply, Glb };
 
-/// The "mesh" member of a mesh request: {"tolerance": t (world units), "format": "stl|obj|ply"}.
+/// The "mesh" member of a mesh request: {"tolerance": t (world units), "format": "stl|obj|ply|glb"}.
 struct MeshOptions {
   double tolerance = 0.0;  // chord tolerance; 0: 1e-4 of each solid's bounding-box diameter
   MeshFormat format = MeshFormat::Stl;
@@ -59,9 +60,12 @@ Mesh mesh_scene(const Scene& scene, const MeshOptions& options);
 /// Signed volume (divergence theorem); positive for an outward-oriented closed mesh.
 double mesh_volume(const Mesh& mesh);
 
-/// The file bytes: binary STL (float32), OBJ (text, %.17g), binary little-endian PLY (double).
+/// The file bytes: binary STL (float32), OBJ (text, %.17g), binary little-endian PLY (double),
+/// glTF 2.0 binary (float32 positions, uint32 indices; renderer/mesh_glb.h).
 std::string encode_mesh(const Mesh& mesh, MeshFormat format);
+/// The media type of the file (model/stl, model/obj, application/x-ply, model/gltf-binary).
 const char* mesh_content_type(MeshFormat format);
+/// The format's name, which is also its file extension ("stl", ..., "glb").
 std::string to_string(MeshFormat format);
 
 }  // namespace tpps

@@ -140,7 +140,7 @@ const ObjectSpec& mesh_options() {
     Field tolerance = number("tolerance", 0.0, kMaxCoordinate, "largest distance of the mesh from the surface");
     tolerance.positive = true;
     return make("MeshOptions", "How the boundary is meshed (api.md, Mesh export).",
-                      {tolerance, text("format", {"stl", "obj", "ply"}, "the file format (default stl)")});
+                      {tolerance, text("format", {"stl", "obj", "ply", "glb"}, "the file format (default stl)")});
   }();
   return spec;
 }

@@ -222,7 +222,7 @@ json build() {
                                     {"requestBody", json_body("IntersectRequest", "api.md, Intersect request", example_intersect())},
                                     {"responses", intersect_responses}};
   paths["/v1/mesh"]["post"] = {
-      {"summary", "The solids' boundary as STL, OBJ or PLY"},
+      {"summary", "The solids' boundary as STL, OBJ, PLY or glTF binary"},
       {"operationId", "mesh"},
       {"requestBody", json_body("MeshRequest", "a scene plus mesh options", [] {
          json scene = example_scene();
@@ -230,7 +230,7 @@ json build() {
          return scene;
        }())},
       {"responses",
-       post_errors({{"200", {{"description", "the mesh file"}, {"content", binary({"model/stl", "model/obj", "application/x-ply"})}}}})}};
+       post_errors({{"200", {{"description", "the mesh file"}, {"content", binary({"model/stl", "model/obj", "application/x-ply", "model/gltf-binary"})}}}})}};
   paths["/v1/presets"]["get"] = {{"summary", "Presets and methods"},
                                  {"operationId", "presets"},
                                  {"responses", {{"200", json_answer("presets and methods", ref("Presets"))}}}};

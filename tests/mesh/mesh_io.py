@@ -1,4 +1,4 @@
-"""Independent STL / OBJ / PLY readers for the mesh tests (stdlib only): -> (vertices, triangles)."""
+"""Independent STL / OBJ / PLY / GLB readers for the mesh tests (stdlib only): -> (vertices, triangles)."""
 import struct
 
 
@@ -57,8 +57,43 @@ def read_ply(data):
     return verts, tris
 
 
+def read_glb(data):
+    """glTF 2.0 binary: the 12-byte header, a JSON chunk, a BIN chunk; one triangle
+    primitive (float32 VEC3 POSITION, uint32 indices)."""
+    import json
+    magic, version, length = struct.unpack_from("<4sII", data, 0)
+    assert magic == b"glTF" and version == 2 and length == len(data), (magic, version, length, len(data))
+    jlen, jtype = struct.unpack_from("<I4s", data, 12)
+    assert jtype == b"JSON" and jlen % 4 == 0, (jtype, jlen)
+    doc = json.loads(data[20:20 + jlen])
+    blen, btype = struct.unpack_from("<I4s", data, 20 + jlen)
+    assert btype == b"BIN\0" and blen % 4 == 0 and 28 + jlen + blen == len(data), (btype, blen)
+    bin_ = data[28 + jlen:28 + jlen + blen]
+    assert doc["asset"]["version"] == "2.0" and doc["buffers"][0]["byteLength"] <= blen
+    (prim,) = doc["meshes"][0]["primitives"]
+    assert prim.get("mode", 4) == 4, prim
+
+    def accessor(i, fmt, comps):
+        a = doc["accessors"][i]
+        view = doc["bufferViews"][a["bufferView"]]
+        off = view.get("byteOffset", 0) + a.get("byteOffset", 0)
+        n = a["count"] * comps
+        assert off + 4 * n <= view.get("byteOffset", 0) + view["byteLength"]
+        return a, struct.unpack_from(f"<{n}{fmt}", bin_, off)
+
+    pa, pos = accessor(prim["attributes"]["POSITION"], "f", 3)
+    assert pa["componentType"] == 5126 and pa["type"] == "VEC3"
+    verts = [pos[3 * i:3 * i + 3] for i in range(pa["count"])]
+    for k in range(3):  # min/max are required and must be the data's own, exactly
+        assert pa["min"][k] == min(v[k] for v in verts) and pa["max"][k] == max(v[k] for v in verts), (k, pa)
+    ia, idx = accessor(prim["indices"], "I", 1)
+    assert ia["componentType"] == 5125 and ia["type"] == "SCALAR" and ia["count"] % 3 == 0
+    assert all(i < len(verts) for i in idx)
+    return verts, [tuple(idx[i:i + 3]) for i in range(0, len(idx), 3)]
+
+
 def read_mesh(data, fmt):
-    return {"stl": read_stl, "obj": read_obj, "ply": read_ply}[fmt](data)
+    return {"stl": read_stl, "obj": read_obj, "ply": read_ply, "glb": read_glb}[fmt](data)
 
 
 def check_closed(verts, tris, name):

@@ -1,5 +1,5 @@
 """tpps mesh: watertight, outward, no zero-area triangles, volumes against exact values,
-all three formats read back independently, adaptive resolution vs a uniform grid, bad input.
+all four formats read back independently, adaptive resolution vs a uniform grid, bad input.
 Usage: mesh_test.py TPPS SOURCE_DIR"""
 import json
 import math
@@ -41,10 +41,10 @@ exact = {"tetrahedron": d / 6, "prism": d / 2, "pyramid": d / 3, "parallelepiped
 for preset, volume in exact.items():
     for flip in (False, True):  # swapped points: a left-handed parametrization must still face out
         pts = {"A": A, "B": C, "C": B, "D": D} if flip else {"A": A, "B": B, "C": C, "D": D}
-        for fmt in ("stl", "obj", "ply"):
+        for fmt in ("stl", "obj", "ply", "glb"):
             verts, tris = run_mesh({"solids": [{"preset": preset, "points": pts}]}, fmt)
             vol, _ = check_closed(verts, tris, f"{preset}/{fmt}")
-            tol = 1e-6 if fmt == "stl" else 1e-12  # STL stores float32
+            tol = 1e-6 if fmt in ("stl", "glb") else 1e-12  # STL and glTF store float32
             assert abs(vol - volume) <= tol * volume, f"{preset}/{fmt}: volume {vol} != {volume}"
             faces = {"tetrahedron": 4, "prism": 5, "pyramid": 5, "parallelepiped": 6}[preset]
             assert len(tris) <= 2 * faces, f"{preset}: {len(tris)} triangles for {faces} flat faces"
