@@ -12,3 +12,11 @@ if(TPPS_CLIENT_PYTHON3)
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_client notebook_quickstart python_client_install PROPERTIES TIMEOUT 300 LABELS client)
 endif()
+
+# The client against the OpenAPI document of a live `tpps serve` (jsonschema in a venv made
+# once per build dir, seeing Debian's numpy and OpenImageIO).
+if(TPPS_CLIENT_PYTHON3)
+  add_test(NAME python_client_openapi COMMAND ${TPPS_CLIENT_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/openapi_client_test.py
+           $<TARGET_FILE:tpps> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/client-venv)
+  set_tests_properties(python_client_openapi PROPERTIES TIMEOUT 300 LABELS client)
+endif()

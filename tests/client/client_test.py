@@ -44,7 +44,7 @@ def exercise(client, name):
     names = [p["name"] for p in client.presets()["presets"]]
     assert "tetrahedron" in names, names
 
-    for fmt in ("stl", "obj", "ply"):
+    for fmt in ("stl", "obj", "ply", "glb"):
         m = client.mesh(SCENE, format=fmt)
         assert m.triangles.shape == (4, 3) and m.vertices.shape == (4, 3), (fmt, m.triangles.shape)
 

@@ -21,8 +21,10 @@ class TppsError(Exception):
         self.status, self.code, self.path, self.detail = status, code, path, detail
 
 
-# render() keyword overrides that live under "image" (the rest go to the top level).
-_IMAGE_KEYS = {"width", "height", "format", "background", "samples"}
+# render() keyword overrides that live under "image" (the rest go to the top level): the
+# Image schema's properties (tests/client/openapi_client_test.py checks they are the same).
+_IMAGE_KEYS = {"width", "height", "format", "background", "samples", "channels", "png_compression",
+               "exr_compression"}
 
 
 def _apply_overrides(scene, overrides):
@@ -50,8 +52,9 @@ class Client:
     # --- the API -----------------------------------------------------------------------
     def render(self, scene, **overrides):
         """Renders `scene` (a dict); keyword overrides: width, height, format, background,
-        samples go to "image", anything else (method, camera, ...) to the top level. Without
-        a format, EXR when a decoder is installed (all channels), else PNG (rgba only)."""
+        samples, channels, png_compression, exr_compression go to "image", anything else
+        (method, camera, ...) to the top level. Without a format, EXR when a decoder is
+        installed (all channels), else PNG (rgba only)."""
         scene = _apply_overrides(scene, overrides)
         if "format" not in scene.get("image", {}):
             scene.setdefault("image", {})["format"] = "exr" if exr_available() else "png"
@@ -79,7 +82,8 @@ class Client:
         return {"presets": json.loads(self._run(["presets", "--json"], b""))}  # the CLI prints the list
 
     def mesh(self, scene, tolerance=None, format="stl"):
-        """The solids' boundary as a mesh file (MeshFile: .data, .vertices, .triangles)."""
+        """The solids' boundary as a mesh file (MeshFile: .data, .vertices, .triangles);
+        `format`: stl, obj, ply or glb (glTF 2.0 binary), `tolerance`: the chord tolerance."""
         scene = copy.deepcopy(scene)
         mesh = scene.setdefault("mesh", {})
         mesh["format"] = format

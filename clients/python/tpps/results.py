@@ -1,6 +1,8 @@
 """What the client returns: images (numpy channels, PNG for notebooks), intersections, meshes."""
 import io
+import json
 import os
+import struct
 import tempfile
 
 import numpy as np
@@ -48,7 +50,8 @@ def exr_available():
 
 
 class Image:
-    """A rendered image. `.rgba` (h, w, 4) float in [0, 1]; from an EXR render also `.depth`
+    """A rendered image. `.rgba` (h, w, 4) float in [0, 1] (None for an EXR whose
+    image.channels left the colour out); from an EXR render also `.depth`
     (Z, +inf on a miss), `.normal` (h, w, 3), `.uvw` (h, w, 3), `.face` (int, -1 on a miss),
     `.iterations` (api.md, Outputs). Displays itself in notebooks (`_repr_png_`)."""
 
@@ -58,7 +61,9 @@ class Image:
         self._channels = None
         if self.format == "exr":
             self._channels = _decode_exr(data)
-            self.rgba = np.stack([self._channels[c] for c in "RGBA"], axis=-1)
+            # None when image.channels left the colour out.
+            self.rgba = (np.stack([self._channels[c] for c in "RGBA"], axis=-1)
+                         if all(c in self._channels for c in "RGBA") else None)
         else:
             from PIL import Image as PILImage
             self.rgba = np.asarray(PILImage.open(io.BytesIO(data)).convert("RGBA"), dtype=np.float32) / 255.0
@@ -66,6 +71,9 @@ class Image:
     def _channel(self, *names):
         if self._channels is None:
             raise AttributeError("only an EXR render has this channel (render(..., format='exr'))")
+        missing = [n for n in names if n not in self._channels]
+        if missing:
+            raise AttributeError(f"this render has no {' '.join(missing)} channel (image.channels left it out)")
         arrays = [self._channels[n] for n in names]
         return arrays[0] if len(arrays) == 1 else np.stack(arrays, axis=-1)
 
@@ -77,18 +85,27 @@ class Image:
 
     @property
     def shape(self):
-        return self.rgba.shape[:2]
+        any_channel = self.rgba if self.rgba is not None else next(iter(self._channels.values()))
+        return any_channel.shape[:2]
+
+    @property
+    def channels(self):
+        """The channel names the file holds (EXR: R G B A Z N.X ...; PNG: R G B A)."""
+        return sorted(self._channels) if self._channels is not None else list("RGBA")
 
     def png(self):
         """PNG bytes (the service's own when it answered PNG)."""
         if self.format == "png":
             return self.data
+        if self.rgba is None:
+            raise ValueError("this render has no colour (image.channels left R G B A out)")
         from PIL import Image as PILImage
         out = io.BytesIO()
         PILImage.fromarray(np.round(np.clip(self.rgba, 0, 1) * 255).astype(np.uint8), "RGBA").save(out, "PNG")
         return out.getvalue()
 
-    _repr_png_ = png
+    def _repr_png_(self):
+        return self.png() if self.rgba is not None else None  # None: no picture in a notebook
 
     def save(self, path):
         """Writes the PNG (for .png) or the answered bytes."""
@@ -115,7 +132,8 @@ class Intersections:
 
 
 class MeshFile:
-    """A mesh answer: `.data` (file bytes), `.format`, `.vertices` (n, 3), `.triangles` (m, 3)."""
+    """A mesh answer: `.data` (file bytes), `.format` (stl, obj, ply, glb), `.vertices` (n, 3)
+    float64 (float32 values for stl and glb), `.triangles` (m, 3) int64 indices."""
 
     def __init__(self, data, fmt):
         self.data, self.format = data, fmt
@@ -126,7 +144,31 @@ class MeshFile:
             f.write(self.data)
 
 
+def _parse_glb(data):
+    # glTF 2.0 binary as tpps writes it: JSON chunk, BIN chunk, one triangle primitive.
+    magic, version, length = struct.unpack_from("<4sII", data, 0)
+    if magic != b"glTF" or version != 2 or length != len(data):
+        raise ValueError("not a glTF 2.0 binary file")
+    jlen, _ = struct.unpack_from("<I4s", data, 12)
+    doc = json.loads(data[20:20 + jlen])
+    if not doc.get("meshes"):
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
+    bin_ = data[28 + jlen:]
+    prim = doc["meshes"][0]["primitives"][0]
+
+    def accessor(i, dtype, width):
+        a = doc["accessors"][i]
+        view = doc["bufferViews"][a["bufferView"]]
+        start = view.get("byteOffset", 0) + a.get("byteOffset", 0)
+        return np.frombuffer(bin_, dtype, a["count"] * width, start).reshape(a["count"], width)
+
+    verts = accessor(prim["attributes"]["POSITION"], "<f4", 3).astype(np.float64)
+    return verts, accessor(prim["indices"], "<u4", 1).reshape(-1, 3).astype(np.int64)
+
+
 def _parse_mesh(data, fmt):
+    if fmt == "glb":
+        return _parse_glb(data)
     if fmt == "stl":
         n = int(np.frombuffer(data, "<u4", 1, 80)[0])
         rec = np.frombuffer(data, np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]), n, 84)
