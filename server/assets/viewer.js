@@ -1,6 +1,9 @@
 // tpps viewer: edit a scene, drag to orbit (θ, φ as in the paper), wheel to zoom.
 // Low resolution while dragging, full resolution on release; one request in flight at a
-// time (the latest view wins). API errors are shown with their JSON path.
+// time (the latest view wins). API errors are shown with their JSON path. After each
+// full-resolution image, the data channels (an uncompressed EXR at half size, exr.js) are
+// drawn in false colour (channels.js), and, for a chosen method, the heat map of its depth
+// against `exact`'s; a newer view cancels those requests.
 "use strict";
 (function () {
   const $ = (id) => document.getElementById(id);
@@ -8,17 +11,27 @@
     img: $("view"), frame: $("frame"), stats: $("stats"), error: $("error"), busy: $("busy"),
     preset: $("preset"), method: $("method"), scene: $("scene"), render: $("render"), reset: $("reset"),
     theta: $("theta"), phi: $("phi"), radius: $("radius"), health: $("health"),
+    channels: $("channels"), chStatus: $("channels-status"), heatMethod: $("heat-method"), capHeat: $("cap-heat"),
+    canvas: { depth: $("ch-depth"), normal: $("ch-normal"), face: $("ch-face"), iterations: $("ch-iterations"),
+              uvw: $("ch-uvw"), heat: $("ch-heat") },
+    cap: { depth: $("cap-depth"), face: $("cap-face"), iterations: $("cap-iterations") },
   };
   // The paper's control points; every preset is parametrized over A, B, C, D.
   const PAPER_POINTS = { A: [0, 0, 0], B: [3, 5, 0], C: [8, 3, 0], D: [4, 2, 7] };
   const DEFAULT_VIEW = { theta: 2.0, phi: 1.2, radius: 13 };
   const LOW_RES_DIVISOR = 4;
+  const DATA_DIVISOR = 2;  // the data channels at half the image's size
+  const DATA_CHANNELS = ["Z", "N", "face", "iterations", "u", "v", "w"];
+  const DATA_KINDS = ["depth", "normal", "face", "iterations", "uvw"];
 
   // Observable state (the page test reads it through window.tppsViewer).
-  const state = { renders: 0, errors: 0, lastError: null, lastStatus: 0, history: [], view: { ...DEFAULT_VIEW } };
+  const state = { renders: 0, errors: 0, lastError: null, lastStatus: 0, history: [], view: { ...DEFAULT_VIEW },
+                  channels: { renders: 0, lastError: null, stats: null, width: 0, height: 0 },
+                  heat: { renders: 0, method: null, lastError: null, stats: null } };
   window.tppsViewer = state;
 
   let inFlight = false, pending = null, dragging = null, objectUrl = null;
+  let dataGen = 0, dataAbort = null, lastScene = null;
 
   function presetScene(name) {
     return {
@@ -65,7 +78,7 @@
   // is not JSON (so the server's error, with its byte offset, is what the user sees).
   function requestBody(lowRes) {
     const scene = parseScene();
-    if (!scene || typeof scene !== "object" || Array.isArray(scene)) return { body: el.scene.value, w: 0, h: 0 };
+    if (!scene || typeof scene !== "object" || Array.isArray(scene)) return { body: el.scene.value, w: 0, h: 0, scene: null };
     const camera = scene.camera && typeof scene.camera === "object" ? { ...scene.camera } : {};
     delete camera.eye; delete camera.up;
     camera.orbit = { ...state.view };
@@ -79,15 +92,139 @@
     }
     scene.image = image;
     if (el.method.value) scene.method = el.method.value;
-    return { body: JSON.stringify(scene), w: image.width || w, h: image.height || h };
+    return { body: JSON.stringify(scene), w: image.width || w, h: image.height || h, scene };
+  }
+
+  function formatError(err) {
+    const where = err.path ? " at " + err.path : "";
+    return (err.code || "error") + where + ": " + (err.message || "");
   }
 
   function showError(err) {
     state.errors += 1;
     state.lastError = err;
-    const where = err.path ? " at " + err.path : "";
-    el.error.textContent = (err.code || "error") + where + ": " + (err.message || "");
+    el.error.textContent = formatError(err);
     el.error.hidden = false;
+    dataError(err);
+  }
+
+  // The API's error of a failed answer ({code, message, path}; api.md, Errors).
+  async function problem(res) {
+    let err = { code: "http_" + res.status, message: res.statusText, path: "" };
+    try { err = (await res.json()).error || err; } catch (e) { /* not JSON */ }
+    return err;
+  }
+
+  // --- data channels and the heat map -------------------------------------------------
+  function setDataStatus(text, bad) {
+    el.chStatus.textContent = text;
+    el.chStatus.classList.toggle("bad", !!bad);
+  }
+
+  function cancelData() {
+    dataGen += 1;
+    if (dataAbort) dataAbort.abort();
+    dataAbort = null;
+  }
+
+  // A failed image or data request: the error where the views are, the views cleared.
+  function dataError(err) {
+    cancelData();
+    lastScene = null;
+    state.channels.lastError = err;
+    setDataStatus("data channels: " + formatError(err), true);
+    for (const c of Object.values(el.canvas)) c.getContext("2d").clearRect(0, 0, c.width, c.height);
+    el.channels.classList.remove("stale");
+  }
+
+  // The scene of a data request: EXR at DATA_DIVISOR of the size, uncompressed (exr.js
+  // reads that), only `channels`, `method` when given.
+  function dataScene(scene, method, channels) {
+    const s = JSON.parse(JSON.stringify(scene));
+    const image = { ...(s.image || {}) };
+    image.width = Math.max(16, Math.round((Number(image.width) || 640) / DATA_DIVISOR));
+    image.height = Math.max(16, Math.round((Number(image.height) || 480) / DATA_DIVISOR));
+    image.format = "exr";
+    image.exr_compression = "none";
+    image.channels = channels;
+    delete image.png_compression;
+    s.image = image;
+    if (method) s.method = method;
+    return s;
+  }
+
+  async function fetchExr(scene, signal) {
+    const res = await fetch("v1/render", { method: "POST", body: JSON.stringify(scene), signal,
+                                           headers: { "Content-Type": "application/json", Accept: "image/x-exr" } });
+    if (!res.ok) throw await problem(res);
+    const data = await res.arrayBuffer();
+    try { return window.tppsExr.decode(data); } catch (e) { throw { code: "exr_decode", message: e.message, path: "" }; }
+  }
+
+  async function refreshData(scene) {
+    cancelData();
+    lastScene = scene;
+    const gen = dataGen, ctl = new AbortController();
+    dataAbort = ctl;
+    el.channels.classList.add("stale");
+    setDataStatus("rendering the data channels…", false);
+    try {
+      const exr = await fetchExr(dataScene(scene, null, DATA_CHANNELS), ctl.signal);
+      if (gen !== dataGen) return;
+      const stats = {};
+      for (const kind of DATA_KINDS) stats[kind] = window.tppsChannels.paint(kind, exr, el.canvas[kind]);
+      const num = (x) => Number.isFinite(x) ? x.toPrecision(4) : "–";
+      el.cap.depth.textContent = `${num(stats.depth.min)} (bright) … ${num(stats.depth.max)}`;
+      el.cap.iterations.textContent = `${stats.iterations.min} … ${stats.iterations.max}`;
+      el.cap.face.innerHTML = "";
+      for (const f of stats.face.faces) {
+        const sw = document.createElement("span");
+        sw.className = "swatch";
+        sw.style.background = `rgb(${window.tppsChannels.FACE_COLORS[window.tppsChannels.FACE_NAMES.indexOf(f)]})`;
+        el.cap.face.append(sw, f);
+      }
+      Object.assign(state.channels, { renders: state.channels.renders + 1, lastError: null, stats,
+                                      width: exr.width, height: exr.height });
+      el.channels.classList.remove("stale");
+      setDataStatus(`data channels ${exr.width}×${exr.height} · method ${scene.method || "auto"} · ` +
+                    `EXR ${DATA_CHANNELS.join(" ")}`, false);
+      await refreshHeat(scene, exr, gen, ctl.signal);
+    } catch (err) {
+      if (gen !== dataGen || err.name === "AbortError") return;
+      dataError(err);
+    } finally {
+      if (dataAbort === ctl) dataAbort = null;
+    }
+  }
+
+  // |ΔZ| of the chosen method against `exact` (CPU, double) at the data channels' size.
+  async function refreshHeat(scene, exr, gen, signal) {
+    const method = el.heatMethod.value;
+    el.capHeat.classList.remove("bad");
+    if (!method) {
+      el.capHeat.textContent = "";
+      return;
+    }
+    el.capHeat.textContent = "rendering…";
+    try {
+      const own = (scene.method || "auto") === method ? exr : await fetchExr(dataScene(scene, method, ["Z"]), signal);
+      if (gen !== dataGen) return;
+      const exact = await fetchExr(dataScene(scene, "exact", ["Z"]), signal);
+      if (gen !== dataGen) return;
+      const s = window.tppsChannels.heat(own.channels.Z, exact.channels.Z, exact.width, exact.height, el.canvas.heat);
+      state.heat = { renders: state.heat.renders + 1, method, lastError: null, stats: s };
+      const pct = (x) => (100 * x).toFixed(1) + "%";
+      el.capHeat.textContent = `log10 ${window.tppsChannels.HEAT_LO} (dark) … ${window.tppsChannels.HEAT_HI}; ` +
+        `${pct(s.both ? s.agree / s.both : 1)} of ${s.both} pixels agree (≤ ${window.tppsChannels.AGREE}), ` +
+        `max ${s.max.toExponential(1)}, p99 ${s.p99.toExponential(1)}; magenta: hit/miss differ (${s.mismatch})`;
+    } catch (err) {
+      if (gen !== dataGen || err.name === "AbortError") return;
+      state.heat = { ...state.heat, method, lastError: err };
+      el.capHeat.textContent = formatError(err);
+      el.capHeat.classList.add("bad");
+      const c = el.canvas.heat;
+      c.getContext("2d").clearRect(0, 0, c.width, c.height);
+    }
   }
 
   function clearError() {
@@ -107,15 +244,15 @@
     pending = null;
     inFlight = true;
     el.busy.hidden = false;
-    const { body, w, h } = requestBody(lowRes);
+    cancelData();  // a newer view: the data of the last one would be stale
+    el.channels.classList.add("stale");
+    const { body, w, h, scene } = requestBody(lowRes);
     const started = performance.now();
     try {
       const res = await fetch("v1/render", { method: "POST", headers: { "Content-Type": "application/json" }, body });
       state.lastStatus = res.status;
       if (!res.ok) {
-        let err = { code: "http_" + res.status, message: res.statusText, path: "" };
-        try { err = (await res.json()).error || err; } catch (e) { /* not JSON */ }
-        showError(err);
+        showError(await problem(res));
       } else {
         const blob = await res.blob();
         if (objectUrl) URL.revokeObjectURL(objectUrl);
@@ -129,6 +266,7 @@
         el.stats.textContent = `${w}×${h}${lowRes ? " (drag preview)" : ""} · render ${hdr("X-Render-Ms")} ms · ` +
           `compile ${hdr("X-Compile-Ms")} ms · queue ${hdr("X-Queue-Ms")} ms · round trip ${total.toFixed(1)} ms · ` +
           `program ${hdr("X-Program-Cache")} · ${hdr("X-Renderer")}`;
+        if (!lowRes && scene && !pending) refreshData(scene);
       }
     } catch (e) {
       showError({ code: "network_error", message: String(e), path: "" });
@@ -203,6 +341,7 @@
     if (scene && typeof scene === "object") { scene.method = el.method.value; el.scene.value = JSON.stringify(scene, null, 2); }
     request(false);
   });
+  el.heatMethod.addEventListener("change", () => { if (lastScene && !inFlight) refreshData(lastScene); });
 
   async function init() {
     try {
@@ -213,6 +352,7 @@
         o.disabled = !m.available;
         o.title = m.summary;
         el.method.add(o);
+        if (m.available && m.name !== "exact") el.heatMethod.add(new Option(m.name, m.name, false, false));
       }
       el.method.value = "auto";
     } catch (e) {

@@ -2,8 +2,11 @@
 """The viewer page in headless Chromium, driven over the Chrome DevTools Protocol (a
 minimal WebSocket client from the standard library, so no extra packages): load the page,
 wait for the first image, drag to orbit, check that low-resolution previews and then a new
-full-resolution image arrived and that it differs; paste invalid scenes and check the API's
-error (code and JSON path) is shown. With --cross-origin: the same viewer page served from another
+full-resolution image arrived and that it differs; check the data channel views (depth,
+normals, face id, iterations, u v w from an uncompressed EXR decoded in the page) have
+plausible pixels and the heat map of `planes` against `exact` is mostly "agree" while a
+2-iteration newton-fd's is not; paste invalid scenes and check the API's error (code and
+JSON path) is shown, beside the image and where the data views were. With --cross-origin: the same viewer page served from another
 origin (a second local HTTP server, the page's relative URLs based on tpps by <base href>), so every
 API call is a CORS request that `tpps serve --cors-origin` must allow, preflight included.
 usage: viewer_page_test.py TPPS_BINARY CHROMIUM [--cross-origin]"""
@@ -153,6 +156,63 @@ def page_ws_url(dev_port, page_url):
     fail("no DevTools target for the viewer page")
 
 
+# Pixel statistics of a data-view canvas: pixels other than the background, distinct colours.
+CANVAS_STATS = """((id) => { const c = document.getElementById(id);
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  const colours = new Set(); let fg = 0;
+  for (let p = 0; p < d.length; p += 4) {
+    if (d[p + 3] === 0 || (d[p] === 13 && d[p + 1] === 14 && d[p + 2] === 16)) continue;
+    fg++; colours.add((d[p] << 16) | (d[p + 1] << 8) | d[p + 2]);
+  }
+  return {width: c.width, height: c.height, fg, distinct: colours.size}; })"""
+
+
+def canvas_stats(cdp, name):
+    return cdp.eval(f"{CANVAS_STATS}('ch-{name}')")
+
+
+def choose_heat(cdp, method):
+    cdp.eval(f"""(() => {{ const s = document.getElementById('heat-method'); s.value = {json.dumps(method)};
+        s.dispatchEvent(new Event('change')); return s.value; }})()""")
+
+
+def check_channels(cdp, min_faces):
+    """The five data views after a full-resolution image: same hit mask, plausible pixels."""
+    stats = {k: canvas_stats(cdp, k) for k in ("depth", "normal", "face", "iterations", "uvw")}
+    width, height = cdp.eval("[window.tppsViewer.channels.width, window.tppsViewer.channels.height]")
+    image_width = cdp.eval("document.getElementById('view').naturalWidth")
+    if width * 2 != image_width or any(v["width"] != width or v["height"] != height for v in stats.values()):
+        fail(f"data views are not half the image's size ({image_width}): {stats}")
+    hits = stats["depth"]["fg"]
+    if not 0.005 * width * height < hits < width * height:
+        fail(f"depth view: {hits} of {width * height} pixels hit")
+    for k in ("face", "uvw", "normal"):
+        if abs(stats[k]["fg"] - hits) > 0.01 * hits:
+            fail(f"the {k} view covers {stats[k]['fg']} pixels, the depth view {hits}")
+    if stats["depth"]["distinct"] < 20:
+        fail(f"the depth view is (nearly) uniform: {stats['depth']}")
+    if stats["uvw"]["distinct"] < 20:
+        fail(f"the u v w view is (nearly) uniform: {stats['uvw']}")
+    if stats["iterations"]["distinct"] < 2:
+        fail(f"the iterations view is uniform: {stats['iterations']}")
+    faces = cdp.eval("window.tppsViewer.channels.stats.face.faces")
+    if stats["face"]["distinct"] < min_faces or len(faces) != stats["face"]["distinct"]:
+        fail(f"face view: {stats['face']['distinct']} colours, faces {faces}; expected at least {min_faces}")
+    caption = cdp.eval("document.getElementById('cap-depth').textContent")
+    if "…" not in caption:
+        fail(f"the depth caption gives no range: {caption!r}")
+    return stats, faces
+
+
+def check_heat(cdp, method, renders_before):
+    cdp.wait_for(f"window.tppsViewer.heat.renders > {renders_before} || window.tppsViewer.heat.lastError",
+                 f"the heat map of {method}", timeout=90)
+    heat = cdp.eval("window.tppsViewer.heat")
+    if heat["lastError"] or heat["method"] != method:
+        fail(f"heat map of {method}: {heat}")
+    return heat["stats"]
+
+
 def drag(cdp, steps=8, dx=18, dy=6):
     rect = cdp.eval("(() => { const r = document.getElementById('frame').getBoundingClientRect();"
                     " return [r.left + r.width / 2, r.top + r.height / 2]; })()")
@@ -269,6 +329,40 @@ def main():
         cdp.wait_for("window.tppsViewer && window.tppsViewer.renders >= 1", "the first image", timeout=90)
         if cdp.eval("window.tppsViewer.lastError") is not None:
             fail(f"error on load: {cdp.eval('window.tppsViewer.lastError')}")
+
+        # The data views of the first image, then the heat maps (planes: agrees with exact;
+        # newton-fd stopped after 2 iterations: does not).
+        cdp.wait_for("window.tppsViewer.channels.renders >= 1 || window.tppsViewer.channels.lastError",
+                     "the data channel views", timeout=90)
+        if cdp.eval("window.tppsViewer.channels.lastError"):
+            fail(f"data channels: {cdp.eval('window.tppsViewer.channels.lastError')}")
+        stats, faces = check_channels(cdp, 2)
+        choose_heat(cdp, "planes")
+        planes = check_heat(cdp, "planes", 0)
+        if not (planes["both"] > 0.9 * stats["depth"]["fg"] and planes["agree"] >= 0.95 * planes["both"]
+                and planes["mismatch"] <= 0.01 * planes["both"]):
+            fail(f"heat map of planes vs exact is not mostly zero: {planes}")
+        heat_pixels = canvas_stats(cdp, "heat")
+        if heat_pixels["fg"] < planes["both"]:
+            fail(f"the heat canvas shows {heat_pixels['fg']} pixels for {planes['both']} hits")
+        renders = cdp.eval("window.tppsViewer.renders")
+        scene = json.loads(cdp.eval("document.getElementById('scene').value"))
+        scene["method_options"] = {"max_iterations": 2}
+        paste(cdp, json.dumps(scene))
+        cdp.wait_for(f"window.tppsViewer.renders > {renders}", "the image with max_iterations 2")
+        choose_heat(cdp, "newton-fd")
+        rough = check_heat(cdp, "newton-fd", cdp.eval("window.tppsViewer.heat.renders"))
+        if rough["agree"] > 0.9 * rough["both"] or rough["max"] < 1e-2:
+            fail(f"newton-fd after 2 iterations agrees with exact: the heat map sees nothing: {rough}")
+        print(f"ok data views {stats['depth']['width']}x{stats['depth']['height']}: depth {stats['depth']['distinct']} "
+              f"colours, faces {faces}, u v w {stats['uvw']['distinct']} colours; heat planes: "
+              f"{planes['agree']}/{planes['both']} agree (max {planes['max']:.2g}); newton-fd x2: "
+              f"{rough['agree']}/{rough['both']} (max {rough['max']:.2g})")
+        del scene["method_options"]
+        paste(cdp, json.dumps(scene))
+        cdp.wait_for(f"window.tppsViewer.renders > {renders + 1} && window.tppsViewer.heat.renders > 2",
+                     "the image and heat map without method_options", timeout=90)
+
         before = cdp.eval(SNAPSHOT)
         first_width = cdp.eval("document.getElementById('view').naturalWidth")
         renders = cdp.eval("window.tppsViewer.renders")
@@ -300,6 +394,28 @@ def main():
         shown = cdp.eval("(() => { const e = document.getElementById('error'); return e.hidden ? '' : e.textContent; })()")
         if "invalid_scene" not in shown or "solids[0].points" not in shown:
             fail(f"the API error is not shown: {shown!r}")
+        status = cdp.eval("(() => { const e = document.getElementById('channels-status');"
+                          " return [e.textContent, e.classList.contains('bad')]; })()")
+        if "invalid_scene" not in status[0] or "solids[0].points" not in status[0] or not status[1]:
+            fail(f"the data views do not show the API error: {status}")
+        if canvas_stats(cdp, "depth")["fg"] != 0:
+            fail("the data views still show the last solid after an error")
+        # A solid `exact` cannot draw (curved), seen so three faces show: the views appear,
+        # the heat map says why not.
+        errors = cdp.eval("window.tppsViewer.errors")
+        channels = cdp.eval("window.tppsViewer.channels.renders")
+        paste(cdp, json.dumps({"solids": [{"points": {"O": [0, 0, 0], "X": [2, 0, 0], "Y": [0, 2, 0], "Z": [0, 0, 3]},
+                                           "weights": {"X": "v*cos(u*pi/2)", "Y": "v*sin(u*pi/2)", "Z": "w"}}],
+                               "camera": {"orbit": {"theta": -0.4, "phi": 1.0, "radius": 8}},
+                               "image": {"width": 320, "height": 240}}))
+        cdp.wait_for(f"window.tppsViewer.channels.renders > {channels} && window.tppsViewer.heat.lastError",
+                     "the heat map's error on a curved solid", timeout=90)
+        check_channels(cdp, 3)
+        caption = cdp.eval("document.getElementById('cap-heat').textContent")
+        if "not_renderable" not in caption or "exact" not in caption:
+            fail(f"the heat map does not show why exact cannot draw a curved solid: {caption!r}")
+        print(f"ok a curved solid: three faces {cdp.eval('window.tppsViewer.channels.stats.face.faces')}, "
+              f"heat map: {caption[:70]!r}")
         # Malformed JSON goes to the server too, and its error is shown.
         errors = cdp.eval("window.tppsViewer.errors")
         paste(cdp, '{"solids": [')
