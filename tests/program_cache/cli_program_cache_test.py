@@ -147,6 +147,25 @@ def test_corrupt():
     check(same_file(a, b) and same_file(a, c), "same PNG bytes")
 
 
+def test_batch_then_render():
+    """`tpps batch` and `tpps render` make one frame the same way (the frame producer): an EXR
+    batch stores the program that a later `tpps render` of the scene as EXR loads, and no
+    second program is compiled. A batch planning other outputs (the old kOutAll) fails here."""
+    scenes = os.path.join(WORK, "scenes")
+    os.makedirs(scenes)
+    shutil.copy(TETRAHEDRON, os.path.join(scenes, "tet.json"))
+    out_dir = os.path.join(WORK, "out")
+    proc = subprocess.run([TPPS, "batch", scenes, "-o", out_dir, "--format", "exr"], env=env_with(TPPS_CACHE_DIR=CACHE),
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
+    print(f"$ tpps batch ... -> {proc.returncode}\n[stderr] {proc.stderr.strip()}")
+    check(proc.returncode == 0, "tpps batch failed")
+    check(os.path.isfile(os.path.join(out_dir, "tet.exr")), "the batch wrote tet.exr")
+    check(len(entries()) == 1, f"the batch stored one program, got {entries()}")
+    exr = os.path.join(WORK, "render.exr")
+    expect_from_cache(render(TETRAHEDRON, exr, TPPS_CACHE_DIR=CACHE), "render after batch")
+    check(len(entries()) == 1, f"render compiled no other program, got {entries()}")
+
+
 if __name__ == "__main__":
     shutil.rmtree(WORK, ignore_errors=True)
     os.makedirs(WORK)
