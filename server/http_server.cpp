@@ -72,7 +72,7 @@ void add_cors_headers(const httplib::Request& req, httplib::Response& res, const
   res.set_header("Access-Control-Allow-Origin", allow);
   res.set_header("Access-Control-Expose-Headers",
                  "ETag, Retry-After, X-Request-Id, X-Queue-Ms, X-Compile-Ms, X-Render-Ms, X-Readback-Ms, X-Encode-Ms, "
-                 "X-Method, X-Program-Cache, X-Renderer, X-Backend");
+                 "X-Method, X-Solid-Methods, X-Program-Cache, X-Renderer, X-Backend");
 }
 
 ConnectionLimits limits_for(const ServerOptions& o) {

@@ -53,7 +53,8 @@ json render_responses(bool get) {
              {"headers",
               {{"ETag", header("strong validator: a hash of the canonical request, its format, the build and the GL renderer")},
                {"Vary", header("Accept (the format may follow it)")},
-               {"X-Method", header("the method that drew the image")}}},
+               {"X-Method", header("the method that drew the image")},
+               {"X-Solid-Methods", header("per solid, in order, the method that traced it (auto chooses per solid)")}}},
              {"content", binary({"image/png", "image/x-exr"})}};
   if (get) ok["headers"]["Cache-Control"] = header("public, max-age=86400");
   json r = {{"200", ok},

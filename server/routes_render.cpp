@@ -261,6 +261,9 @@ void render_json(Service& s, const httplib::Request& req, httplib::Response& res
   res.set_header("X-Renderer", st.renderer);
   res.set_header("X-Backend", st.backend);
   res.set_header("X-Method", to_string(out->method));
+  std::string solid_methods;  // what traced each solid, in order (auto may choose per solid)
+  for (Method m : out->solid_methods) solid_methods += (solid_methods.empty() ? "" : ", ") + to_string(m);
+  if (!solid_methods.empty()) res.set_header("X-Solid-Methods", solid_methods);
   res.set_header("X-Program-Cache", st.cache_hit ? "hit" : "miss");
   if (!st.program_source.empty()) res.set_header("X-Program-Source", st.program_source);  // memory, disk, compiled
   res.set_content(reinterpret_cast<const char*>(out->bytes.data()), out->bytes.size(), out->content_type.c_str());

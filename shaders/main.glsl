@@ -1,20 +1,31 @@
 // tpps fragment program, part 4 of 4: n x n stratified segments per pixel (SAMPLES_PER_AXIS),
 // nearest hit over all solids, Lambert shading, and every output channel.
 
-// Nearest hit of P→Q over all solids; `solid` is -1 on a miss.
+// Solid s traced by `intersect` into the nearest hit so far (ties: the lower solid index).
+#define TRACE_SOLID(s, intersect) {                                                    \
+    vec2 span;                                                                        \
+    if (solid_span(s, P, Q, span)) {                                                  \
+      Hit h = intersect(s, P, Q, span);                                               \
+      iterations += h.iterations;                                                     \
+      if (h.hit && (solid < 0 || h.t_in < best.t_in || (h.t_in == best.t_in && s < solid))) { \
+        best = h;                                                                     \
+        solid = s;                                                                    \
+      }                                                                               \
+    }                                                                                 \
+  }
+
+// Nearest hit of P→Q over all solids; `solid` is -1 on a miss. A program of several methods
+// (auto's per-solid choice) traces each method's solids in a loop of their own
+// (SOLID_GROUPS, generated), so every call is to one method: llvmpipe runs both sides of a
+// branch it cannot prove uniform, and a dispatch per solid would run newton for every solid.
 Hit trace(vec3 P, vec3 Q, out int solid, inout int iterations) {
   Hit best = no_hit();
   solid = -1;
-  for (int s = 0; s < NUM_SOLIDS; ++s) {
-    vec2 span;
-    if (!solid_span(s, P, Q, span)) continue;
-    Hit h = method_intersect(s, P, Q, span);
-    iterations += h.iterations;
-    if (h.hit && (solid < 0 || h.t_in < best.t_in)) {
-      best = h;
-      solid = s;
-    }
-  }
+#ifdef SOLID_GROUPS
+  SOLID_GROUPS
+#else
+  for (int s = 0; s < NUM_SOLIDS; ++s) TRACE_SOLID(s, method_intersect)
+#endif
   return best;
 }
 

@@ -91,7 +91,9 @@ nlohmann::json intersect_segments(RenderDevice& device, const IntersectRequest& 
 nlohmann::json stats_json(const RenderOutput& o) {
   const DrawStats& st = o.stats;
   const double parts = o.plan_ms + st.compile_ms + st.render_ms + st.readback_ms + o.encode_ms;
-  return {{"method", to_string(o.method)},     {"compile_ms", st.compile_ms}, {"render_ms", st.render_ms},
+  nlohmann::json solid_methods = nlohmann::json::array();
+  for (Method m : o.solid_methods) solid_methods.push_back(to_string(m));
+  return {{"method", to_string(o.method)},     {"solid_methods", std::move(solid_methods)},     {"compile_ms", st.compile_ms}, {"render_ms", st.render_ms},
           {"gpu_ms", st.gpu_ms},              {"readback_ms", st.readback_ms},
           {"shaded_pixels", st.shaded_pixels},
           {"encode_ms", o.encode_ms},         {"plan_ms", o.plan_ms},

@@ -69,17 +69,24 @@ struct Program {
   std::vector<UniformValue> uniforms;
 };
 
+// `solid_methods`: per solid, the method that traces it (all `method` unless auto chose per
+// solid: planes for the certified convex faceted ones, newton for the others).
 Program build_program(const std::vector<Solid>& solids, const std::vector<const SolidFacts*>& facts, Method method,
-                      const MethodOptions& options, const std::string& solids_path, bool single,
-                      ShaderFeatures variant) {
+                      const std::vector<Method>& solid_methods, const MethodOptions& options,
+                      const std::string& solids_path, bool single, ShaderFeatures variant) {
   Program prog;
   prog.features = std::move(variant);
   ShaderFeatures& f = prog.features;
+  const auto any = [&](bool (*pred)(Method)) { return std::any_of(solid_methods.begin(), solid_methods.end(), pred); };
   const bool fd = method == Method::NewtonFd;
+  const bool any_planes = any([](Method m) { return m == Method::Planes; });
+  const bool any_curved = any([](Method m) { return method_reads_face_bounds(m); });
+  if (std::any_of(solid_methods.begin(), solid_methods.end(), [&](Method m) { return m != solid_methods.front(); }))
+    f.solid_methods = solid_methods;  // several methods in one program: codegen dispatches per solid
   f.derivatives = !fd;
   // Bounding boxes skip the solver for rays that miss them; the planes clip needs no such
   // test (a ray that misses the polytope leaves the plane loop early anyway).
-  f.bounds = !fd && method != Method::Planes;
+  f.bounds = !fd && any([](Method m) { return m != Method::Planes; });
   std::vector<Bounds> bounds;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const SolidFacts* sf : facts) {
@@ -95,22 +102,26 @@ Program build_program(const std::vector<Solid>& solids, const std::vector<const 
   }
   std::vector<const FaceAnalysis*> faces;
   for (const SolidFacts* sf : facts) faces.push_back(&sf->faces);
-  if (method_reads_face_bounds(method)) {
+  if (any_curved) {
     f.curved_flags = true;
     f.face_bounds = true;
     for (const FaceAnalysis* a : faces) f.curved.push_back(!a->convex_faceted);
   }
   std::vector<double> planes;
   std::vector<int> plane_faces;
-  if (options.double_precision && method != Method::Planes)
+  if (options.double_precision && (method != Method::Planes || any_curved))
     throw UserError("method_options.precision",
                     "\"double\" is implemented for planes (the closed form); " + to_string(method) +
                         " evaluates the weight expressions, and GLSL has no fp64 sin, cos, exp or pow",
                     "not_renderable");
-  if (method == Method::Planes) {
+  if (any_planes) {
     f.planes = true;
     f.fp64 = options.double_precision;
     for (std::size_t i = 0; i < solids.size(); ++i) {
+      if (solid_methods[i] != Method::Planes) {
+        f.plane_counts.push_back(0);
+        continue;
+      }
       if (!faces[i]->convex_faceted)
         throw UserError(single ? solids_path : solids_path + "[" + std::to_string(i) + "]",
                         "planes needs a convex faceted solid: " + faces[i]->reason, "not_renderable");
@@ -129,7 +140,8 @@ Program build_program(const std::vector<Solid>& solids, const std::vector<const 
   }
   if (f.bounds || f.planes)  // what each solid's program can hit: its polytope, or its box
     for (std::size_t i = 0; i < solids.size(); ++i)
-      prog.hit_shapes.push_back(f.planes ? polytope_corners(faces[i]->planes, bounds[i]) : bounds[i].corners());
+      prog.hit_shapes.push_back(solid_methods[i] == Method::Planes ? polytope_corners(faces[i]->planes, bounds[i])
+                                                                     : bounds[i].corners());
   std::vector<float> points, colors, blo, bhi;
   for (std::size_t i = 0; i < solids.size(); ++i) {
     for (const glm::dvec3& p : solids[i].points) append(points, prog.local(p));
@@ -145,8 +157,16 @@ Program build_program(const std::vector<Solid>& solids, const std::vector<const 
   }
   if (f.face_bounds) {  // per parameter face, so a face system whose box the ray misses is skipped
     std::vector<float> flo, fhi;
-    for (const SolidFacts* sf : facts) {
-      if (!sf->face_bounds) throw InternalError("resolve_scene sampled no face bounds for " + to_string(method));
+    for (std::size_t i = 0; i < facts.size(); ++i) {
+      const SolidFacts* sf = facts[i];
+      if (!method_reads_face_bounds(solid_methods[i])) {  // never read: the solid's own box
+        for (int face = 0; face < 6; ++face) {
+          append(flo, prog.local(sf->bounds.lo));
+          append(fhi, prog.local(sf->bounds.hi));
+        }
+        continue;
+      }
+      if (!sf->face_bounds) throw InternalError("resolve_scene sampled no face bounds for " + to_string(solid_methods[i]));
       for (const Bounds& b : *sf->face_bounds) {
         append(flo, prog.local(b.lo));
         append(fhi, prog.local(b.hi));
@@ -216,14 +236,18 @@ RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl
   variant.color_half = (outputs & kOutColorHalf) != 0 && !variant.color_unorm8;
   std::vector<const SolidFacts*> facts;
   for (const SolidFacts& sf : resolved.facts) facts.push_back(&sf);
-  Program prog = build_program(scene.solids, facts, method, scene.method_options, "solids", false, variant);
+  Program prog = build_program(scene.solids, facts, method, resolved.solid_methods, scene.method_options, "solids",
+                               false, variant);
   set_program(plan, scene.solids, method, prog, stop);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
   // Every solid adds its faces to each pixel's work: a tile of many solids is cut smaller,
   // so no single tile (which cannot be interrupted) holds the render thread for long.
-  plan.tile_size = std::max<int>(4, tile_size_for(method) / variant.samples_per_axis /
-                                        static_cast<int>(std::max<std::size_t>(1, scene.solids.size())));
+  // A solid traced by the closed form costs about a tenth of one traced by newton.
+  double solid_cost = 0.0;
+  for (Method m : resolved.solid_methods) solid_cost += m == Method::Planes && method != Method::Planes ? 0.1 : 1.0;
+  plan.tile_size = std::max<int>(4, static_cast<int>(tile_size_for(method) / variant.samples_per_axis /
+                                                     std::max(1.0, solid_cost)));
   plan.outputs = outputs;
   plan.flip_rows = true;
   if (!prog.hit_shapes.empty() && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);
@@ -266,7 +290,8 @@ RenderPlan plan_intersect(const ResolvedIntersect& resolved, const gl::StopToken
   ShaderFeatures variant;
   variant.segment_mode = true;
   variant.want_normal = false;
-  Program prog = build_program(solids, {&resolved.facts}, method, request.method_options, "solid", true, variant);
+  Program prog = build_program(solids, {&resolved.facts}, method, {method}, request.method_options, "solid", true,
+                               variant);
   set_program(plan, solids, method, prog, stop);
   const int n = static_cast<int>(request.segments.size());
   plan.width = std::min(n, 1024);

@@ -1,5 +1,7 @@
 #include "renderer/plan/shader_codegen.h"
 
+#include <algorithm>
+
 #include "renderer/core/embedded.h"
 #include "renderer/core/error.h"
 #include "renderer/core/hash.h"
@@ -155,6 +157,67 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   return out;
 }
 
+namespace {
+// The GLSL name of a method's renamed entry points: "newton" -> newton_intersect, ...
+std::string entry_prefix(Method m) {
+  std::string name = method_info(m).name;
+  for (char& c : name)
+    if (c == '-') c = '_';
+  return name;
+}
+
+// Several ray methods in one program: their shared files once, each method file with its
+// entry points renamed (the files are not edited: a macro renames them while it is included),
+// SOLID_GROUPS for main.glsl's trace() (one loop per method over its solids) and
+// method_normal dispatching on the solid's method (once per sample, after the nearest hit).
+std::string per_solid_methods(const std::vector<Method>& solid_methods) {
+  std::vector<Method> distinct;
+  for (Method m : solid_methods) {
+    if (method_info(m).rasterized || m == Method::NewtonFd || method_info(m).runs_on != MethodInfo::Runs::Gpu)
+      throw InternalError("method " + to_string(m) + " cannot share a program with other methods");
+    if (std::find(distinct.begin(), distinct.end(), m) == distinct.end()) distinct.push_back(m);
+  }
+  std::sort(distinct.begin(), distinct.end());
+  std::vector<std::string> includes;
+  for (Method m : distinct)
+    for (const std::string& include : method_info(m).shader_includes)
+      if (std::find(includes.begin(), includes.end(), include) == includes.end()) includes.push_back(include);
+  std::string out;
+  for (const std::string& include : includes) out += shader_file(include) + "\n";
+  for (Method m : distinct) {
+    const std::string prefix = entry_prefix(m);
+    out += "#define method_intersect " + prefix + "_intersect\n#define method_normal " + prefix + "_normal\n";
+    out += shader_file(method_file(m)) + "\n#undef method_intersect\n#undef method_normal\n\n";
+  }
+  out += "const int SOLID_METHOD[NUM_SOLIDS] = int[](";
+  for (std::size_t i = 0; i < solid_methods.size(); ++i)
+    out += (i ? ", " : "") + std::to_string(static_cast<int>(solid_methods[i]));
+  out += ");\n";
+  // main.glsl's trace(): one loop per method over that method's solids.
+  std::string groups = "#define SOLID_GROUPS";
+  for (Method m : distinct) {
+    const std::string prefix = entry_prefix(m);
+    std::string list;
+    int count = 0;
+    for (std::size_t i = 0; i < solid_methods.size(); ++i)
+      if (solid_methods[i] == m) list += (count++ ? ", " : "") + std::to_string(i);
+    out += "const int SOLIDS_" + prefix + "[" + std::to_string(count) + "] = int[](" + list + ");\n";
+    groups += " for (int k = 0; k < " + std::to_string(count) + "; ++k) TRACE_SOLID(SOLIDS_" + prefix + "[k], " +
+              prefix + "_intersect)";
+  }
+  out += groups + "\n\n";
+  std::string normal = "vec3 method_normal(int solid, vec3 P, vec3 Q, Hit h, vec3 basis_i, vec3 basis_j, vec3 basis_k) {\n";
+  for (std::size_t k = 0; k < distinct.size(); ++k) {
+    const std::string prefix = entry_prefix(distinct[k]);
+    const std::string test = k + 1 < distinct.size()
+                                 ? "  if (SOLID_METHOD[solid] == " + std::to_string(static_cast<int>(distinct[k])) + ") "
+                                 : "  ";
+    normal += test + "return " + prefix + "_normal(solid, P, Q, h, basis_i, basis_j, basis_k);\n";
+  }
+  return out + normal + "}\n\n";
+}
+}  // namespace
+
 std::string assemble_fragment_program(const std::vector<Solid>& solids, Method method,
                                       const ShaderFeatures& features, const gl::StopToken& stop) {
   // The output interface goes right after prelude.glsl's `#version` line (its outputs use it).
@@ -164,8 +227,12 @@ std::string assemble_fragment_program(const std::vector<Solid>& solids, Method m
                         "\n" + generate_solids_glsl(solids, features, stop) +
                         shader_file("face_param.glsl") + "\n" + shader_file("pixel_ray.glsl") + "\n" +
                         shader_file("color_output.glsl") + "\n";
-  for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
-  program += shader_file(method_file(method)) + "\n";
+  if (features.solid_methods.empty()) {
+    for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
+    program += shader_file(method_file(method)) + "\n";
+  } else {
+    program += per_solid_methods(features.solid_methods);
+  }
   return method_info(method).rasterized ? program : program + shader_file("main.glsl");
 }
 

@@ -35,6 +35,11 @@ struct ShaderFeatures {
   std::vector<std::size_t> plane_counts;  // planes per solid
   bool curved_flags = false;  // SOLID_CURVED[] constants
   std::vector<bool> curved;
+  /// Per solid, the method tracing it, when one program runs several (auto's per-solid
+  /// choice): each method file is included with its entry points renamed, trace() loops over
+  /// each method's solids (SOLID_GROUPS) and method_normal dispatches on SOLID_METHOD[s].
+  /// Empty: one method.
+  std::vector<Method> solid_methods;
 };
 
 /// The generated part of a program: one function per solid, dispatch, counts.

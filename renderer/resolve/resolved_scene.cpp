@@ -17,10 +17,14 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
     all_convex_faceted = all_convex_faceted && r.facts.back().faces.convex_faceted;
     bounds.push_back(r.facts.back().bounds);
   }
+  // auto chooses per solid: the closed form for what is certified convex faceted, newton for
+  // the rest, in one program; the scene's method is then newton (tiles, ENDS_MAY_BE_INSIDE).
   r.method = asked != Method::Auto ? asked : all_convex_faceted ? Method::Planes : Method::Newton;
-  if (may_need_face_bounds && method_reads_face_bounds(r.method))
-    for (std::size_t i = 0; i < scene.solids.size(); ++i) r.facts[i] = solid_facts(scene.solids[i], true, stop);
-  r.solid_methods.assign(scene.solids.size(), r.method);
+  for (const SolidFacts& f : r.facts)
+    r.solid_methods.push_back(asked != Method::Auto ? asked : f.faces.convex_faceted ? Method::Planes : Method::Newton);
+  if (may_need_face_bounds)
+    for (std::size_t i = 0; i < scene.solids.size(); ++i)
+      if (method_reads_face_bounds(r.solid_methods[i])) r.facts[i] = solid_facts(scene.solids[i], true, stop);
   r.camera = resolve_camera(scene, bounds);
   r.scene = std::move(scene);
   return r;

@@ -16,8 +16,10 @@ namespace tpps {
 struct ResolvedScene {
   Scene scene;                     // as parsed (scene.method is what was asked for)
   std::vector<SolidFacts> facts;   // per solid, in scene.solids order
-  Method method = Method::Auto;    // what runs (auto chosen; one method per scene today)
-  std::vector<Method> solid_methods;  // per solid: what ran for it (answers list it)
+  /// What runs: the request's method, or what auto chose — planes when every solid is
+  /// certified convex faceted, else newton (and then planes for the solids that are).
+  Method method = Method::Auto;
+  std::vector<Method> solid_methods;  // per solid: what traces it (answers list it)
   ResolvedCamera camera;
 };
 
@@ -28,9 +30,9 @@ struct ResolvedIntersect {
   Method method = Method::Auto;
 };
 
-/// Resolves `scene`: samples each solid once (memoized by content), chooses the method
-/// (auto: `planes` when every solid is certified convex faceted, else `newton`) and the
-/// camera. Polls `stop` (gl::DrawCancelled).
+/// Resolves `scene`: samples each solid once (memoized by content), chooses the method per
+/// solid (auto: `planes` for a certified convex faceted solid, `newton` for the others, one
+/// program for all) and the camera. Polls `stop` (gl::DrawCancelled).
 ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop = {});
 
 /// The same for `tpps intersect` / POST /v1/intersect, where every interval counts: auto picks

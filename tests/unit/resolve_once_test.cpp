@@ -58,11 +58,11 @@ TEST(ResolveOnce, RenderSamplesEachSolidOnce) {
   json request = scene_of({tetrahedron(), tetrahedron(), cylinder_sector()}, "auto");
   RenderOutput out;
   const SamplingCounts c = counted([&] { out = render_scene(device(), parse_scene(request)); });
-  EXPECT_EQ(out.method, Method::Newton);  // one curved solid: auto runs newton on all three
+  EXPECT_EQ(out.method, Method::Newton);  // one curved solid: newton for it, planes for the others
+  EXPECT_EQ(out.solid_methods, (std::vector<Method>{Method::Planes, Method::Planes, Method::Newton}));
   EXPECT_EQ(c.bounds, 3u);
   EXPECT_EQ(c.faces, 3u);
-  EXPECT_EQ(c.face_bounds, 3u);  // newton reads per-face boxes
-  ASSERT_EQ(out.solid_methods.size(), 3u);
+  EXPECT_EQ(c.face_bounds, 1u);  // newton reads per-face boxes; planes does not
   // The same solids from another camera: nothing is sampled again.
   request["camera"] = {{"orbit", {{"theta", 2.0}, {"phi", 0.7}}}};
   const SamplingCounts again = counted([&] { render_scene(device(), parse_scene(request)); });

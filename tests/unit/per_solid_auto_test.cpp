@@ -1,0 +1,89 @@
+// auto chooses per solid (issue 13): planes for a certified convex faceted solid, newton for a
+// curved one, in one program that dispatches on the solid; answers list what traced each one.
+#include <gtest/gtest.h>
+
+#include "tests/unit/test_device.h"
+
+#include "renderer/api/render_api.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/resolve/resolved_scene.h"
+#include "renderer/scene/scene_json.h"
+
+namespace tpps {
+namespace {
+
+using nlohmann::json;
+using testing::device;
+
+json tetrahedron(double dx) {
+  return {{"preset", "tetrahedron"},
+          {"points", {{"A", {2.5 + dx, 0, 0}}, {"B", {4 + dx, 0, 0}}, {"C", {2.5 + dx, 1.5, 0}}, {"D", {2.5 + dx, 0, 1.5}}}}};
+}
+
+json cylinder_sector() {
+  return {{"points", {{"O", {0, 0, 0}}, {"X", {2, 0, 0}}, {"Y", {0, 2, 0}}, {"Z", {0, 0, 3}}}},
+          {"weights", {{"X", "v*cos(u*pi/2)"}, {"Y", "v*sin(u*pi/2)"}, {"Z", "w"}}}};
+}
+
+json scene(const std::string& method, double dx = 0.0) {
+  return {{"solids", {tetrahedron(dx), cylinder_sector()}},
+          {"camera", {{"orbit", {{"theta", 0.9}, {"phi", 1.0}, {"radius", 12}}}}},
+          {"image", {{"width", 96}, {"height", 72}}},
+          {"method", method}};
+}
+
+Frame depth_of(const json& request) {
+  return render_frame(device(), resolve_scene(parse_scene(request)), kOutDepth).frame;
+}
+
+// Pixels whose nearest solid differs, or whose depth differs by more than `relative`.
+int differing(const Frame& a, const Frame& b, double relative) {
+  int n = 0;
+  for (std::size_t i = 0; i < a.depth.size(); i += 4) {
+    const bool ha = a.depth[i + 3] >= 0, hb = b.depth[i + 3] >= 0;
+    if (ha != hb || a.depth[i + 3] != b.depth[i + 3]) ++n;
+    else if (ha && std::abs(a.depth[i] - b.depth[i]) > relative * std::abs(b.depth[i])) ++n;
+  }
+  return n;
+}
+
+TEST(PerSolidAuto, PlanesForTheFacetedSolidNewtonForTheCurvedOne) {
+  const ResolvedScene r = resolve_scene(parse_scene(scene("auto")));
+  EXPECT_EQ(r.method, Method::Newton);
+  ASSERT_EQ(r.solid_methods.size(), 2u);
+  EXPECT_EQ(r.solid_methods[0], Method::Planes);
+  EXPECT_EQ(r.solid_methods[1], Method::Newton);
+  const RenderPlan plan = plan_render(r, kOutColor8);
+  EXPECT_NE(plan.fragment_source.find("planes_intersect"), std::string::npos);
+  EXPECT_NE(plan.fragment_source.find("newton_intersect"), std::string::npos);
+  EXPECT_NE(plan.fragment_source.find("const int SOLID_METHOD[NUM_SOLIDS]"), std::string::npos);
+  EXPECT_NE(plan.fragment_source.find("#define SOLID_GROUPS"), std::string::npos);
+  // One method named: one method everywhere, no dispatch.
+  const ResolvedScene n = resolve_scene(parse_scene(scene("newton")));
+  EXPECT_EQ(n.solid_methods, (std::vector<Method>{Method::Newton, Method::Newton}));
+  EXPECT_EQ(plan_render(n, kOutColor8).fragment_source.find("SOLID_METHOD"), std::string::npos);
+}
+
+TEST(PerSolidAuto, TheMixedProgramDrawsWhatNewtonDraws) {
+  const Frame mixed = depth_of(scene("auto"));
+  const Frame newton = depth_of(scene("newton"));
+  int hits = 0;
+  for (std::size_t i = 3; i < mixed.depth.size(); i += 4) hits += mixed.depth[i] >= 0;
+  EXPECT_GT(hits, 300);  // of 96 x 72: both solids are in view
+  // Same solid at every pixel, the same depth to float32 rounding of two methods; a pixel or
+  // two may sit on a silhouette where the methods' float rounding differs.
+  EXPECT_LE(differing(mixed, newton, 1e-4), 2);
+  // The comparison can fail: the tetrahedron moved by 2 % of its size changes many pixels.
+  EXPECT_GT(differing(depth_of(scene("auto", 0.03)), newton, 1e-4), 20);
+}
+
+TEST(PerSolidAuto, AnswersListWhatTracedEachSolid) {
+  const RenderOutput out = render_scene(device(), parse_scene(scene("auto")));
+  EXPECT_EQ(out.solid_methods, (std::vector<Method>{Method::Planes, Method::Newton}));
+  const json stats = stats_json(out);
+  EXPECT_EQ(stats["solid_methods"], json({"planes", "newton"}));
+  EXPECT_EQ(stats["method"], "newton");
+}
+
+}  // namespace
+}  // namespace tpps
