@@ -8,7 +8,6 @@
 #include <csetjmp>
 
 #include <png.h>
-#include <zlib.h>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -16,6 +15,7 @@
 
 #include "renderer/error.h"
 #include "renderer/large_buffer.h"
+#include "renderer/png_bands.h"
 
 namespace tpps {
 
@@ -52,9 +52,12 @@ void append_png_bytes(png_structp png, png_bytep data, png_size_t size) {
 void flush_png(png_structp) {}
 
 // Writes 8-bit RGBA rows (top first) as a PNG into `out`; false on a libpng error. Only plain
-// data lives in this frame (libpng reports errors by longjmp).
+// data lives in this frame (libpng reports errors by longjmp). `fast`: libpng writes the
+// signature, IHDR and text chunks, the IDAT data comes from deflate_png_bands (parallel
+// bands, one IDAT chunk each), then IEND; `small`: libpng does it all.
 bool write_png(std::vector<unsigned char>* out, const unsigned char* rgba, int width, int height,
-               PngCompression compression, const std::vector<png_text>& text) {
+               PngCompression compression, const std::vector<png_text>& text, const std::vector<PngBand>& bands,
+               const std::vector<unsigned char>& zlib_head, const std::vector<unsigned char>& zlib_tail) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -67,17 +70,25 @@ bool write_png(std::vector<unsigned char>* out, const unsigned char* rgba, int w
   png_set_write_fn(png, out, append_png_bytes, flush_png);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGBA,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  if (compression == PngCompression::Fast) {
-    // One row filter and run-length matching: renders are mostly runs (background, flat
-    // faces), which the Up filter turns into zeros; ~5x quicker than `small`, ~1.4x larger.
-    png_set_compression_level(png, 1);
-    png_set_compression_strategy(png, Z_RLE);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  } else {
-    png_set_compression_level(png, 6);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
-  }
   if (!text.empty()) png_set_text(png, info, const_cast<png_textp>(text.data()), static_cast<int>(text.size()));
+  if (compression == PngCompression::Fast) {
+    png_write_info(png, info);
+    static const png_byte idat[5] = "IDAT", iend[5] = "IEND";
+    for (std::size_t b = 0; b < bands.size(); ++b) {
+      const bool first = b == 0, last = b + 1 == bands.size();
+      png_write_chunk_start(png, idat, static_cast<png_uint_32>(bands[b].bytes.size() + (first ? zlib_head.size() : 0) +
+                                                                 (last ? zlib_tail.size() : 0)));
+      if (first) png_write_chunk_data(png, zlib_head.data(), zlib_head.size());
+      png_write_chunk_data(png, bands[b].bytes.data(), bands[b].bytes.size());
+      if (last) png_write_chunk_data(png, zlib_tail.data(), zlib_tail.size());
+      png_write_chunk_end(png);
+    }
+    png_write_chunk(png, iend, nullptr, 0);
+    png_destroy_write_struct(&png, &info);
+    return true;
+  }
+  png_set_compression_level(png, 6);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
   png_write_info(png, info);
   rows = static_cast<png_bytepp>(png_malloc(png, sizeof(png_bytep) * static_cast<std::size_t>(height)));
   for (int y = 0; y < height; ++y)
@@ -115,9 +126,16 @@ std::vector<unsigned char> encode_png(const Frame& frame, const ImageMetadata& m
     t.text_length = value.size();
     text.push_back(t);
   }
+  // The IDAT data of `fast` is deflated here, before libpng starts (no C++ exception may cross
+  // its longjmp frame).
+  std::vector<PngBand> bands;
+  if (compression == PngCompression::Fast)
+    bands = deflate_png_bands(rgba, frame.width, frame.height, png_band_rows(frame.width));
+  std::size_t compressed = 0;
+  for (const PngBand& band : bands) compressed += band.bytes.size() + 12;
   std::vector<unsigned char> bytes;
-  bytes.reserve(frame.color8.size() / 8 + 4096);
-  if (!write_png(&bytes, rgba, frame.width, frame.height, compression, text))
+  bytes.reserve(compressed + 4096);
+  if (!write_png(&bytes, rgba, frame.width, frame.height, compression, text, bands, zlib_header(), zlib_trailer(bands)))
     throw InternalError("encoding the PNG failed (libpng)");
   return bytes;
 }
