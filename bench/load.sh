@@ -68,11 +68,12 @@ LUA
 # sum and count of a stage of tpps_render_stage_seconds from /metrics
 stage_sums() {
   curl -sf "$base/metrics" | awk '
-    /^tpps_render_stage_seconds_sum/ { match($0, /stage="[a-z_]+"/); s = substr($0, RSTART + 7, RLENGTH - 8); sum[s] = $2 }
-    /^tpps_render_stage_seconds_count\{stage="render"\}/ { n = $2 }
+    /^tpps_render_stage_seconds_/ && /kind="/ && !/kind="render"/ { next }  # renders only (not intersects)
+    /^tpps_render_stage_seconds_sum/ { match($0, /stage="[a-z_]+"/); s = substr($0, RSTART + 7, RLENGTH - 8); sum[s] += $2 }
+    /^tpps_render_stage_seconds_count\{/ && /stage="render"/ { n += $2 }  # summed over the method labels
     /^tpps_render_busy_seconds_total/ { busy = $2 }
     END { if (busy == "") busy = sum["compile"] + sum["render"] + sum["readback"] + sum["encode"]  # builds before the counter: all on the render thread
-          printf "%s %s %s %s %s %s %s\n", n, sum["queue_wait"], sum["compile"], sum["render"], sum["readback"], sum["encode"], busy }'
+          printf "%d %.9f %.9f %.9f %.9f %.9f %.9f\n", n, sum["queue_wait"], sum["compile"], sum["render"], sum["readback"], sum["encode"], busy }'
 }
 
 # Waits until the queue is empty and nothing renders (requests wrk left in flight at the end

@@ -15,8 +15,9 @@ namespace tpps {
 using ImageMetadata = std::map<std::string, std::string>;
 
 /// 8-bit RGBA PNG of frame.color8, or of frame.color (clamped to [0, 1], rounded half away
-/// from zero; alpha = coverage). `fast`: zlib level 1 with the Up row filter; `small`: level
-/// 6 with libpng's adaptive filters (the bytes tpps wrote before the knob existed).
+/// from zero; alpha = coverage). `fast`: zlib level 1 (run-length) with the Up row filter,
+/// in parallel bands (png_bands.h); `small`: level 6 with libpng's adaptive filters (the
+/// bytes tpps wrote before the knob existed).
 std::vector<unsigned char> encode_png(const Frame& frame, const ImageMetadata& meta,
                                       PngCompression compression = PngCompression::Fast);
 
