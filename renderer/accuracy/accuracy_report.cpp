@@ -63,12 +63,12 @@ AccuracyReport run_accuracy(RenderDevice& device, const Scene& scene, const Accu
   for (std::size_t i = 0; i < scene.solids.size(); ++i)
     polytopes.push_back(solid_polytope(scene.solids[i], "solids[" + std::to_string(i) + "]"));
 
-  const PixelTrace traced = trace_pixels(device, scene, r.method);
+  const PixelTrace traced = trace_pixels(device, scene, options.method);  // auto: per solid
   const std::vector<Segment>& segments = traced.segments;
   const auto& mine = traced.hits;
-  const auto ref = trace_pixels(device, scene, r.against).hits;
-  const Frame normals = render_normals(device, scene, r.method);
-  const Frame ref_normals = render_normals(device, scene, r.against);
+  const auto ref = trace_pixels(device, scene, options.against).hits;
+  const Frame normals = render_normals(device, scene, options.method);
+  const Frame ref_normals = render_normals(device, scene, options.against);
 
   if (options.heatmap) {
     r.heatmap.width = r.width;

@@ -20,7 +20,7 @@ CurvedAccuracy run_curved_accuracy(RenderDevice& device, const Scene& scene, Met
   r.method = resolved.method;
   r.width = scene.image.width;
   r.height = scene.image.height;
-  const PixelTrace traced = trace_pixels(device, scene, r.method);
+  const PixelTrace traced = trace_pixels(device, scene, method);  // auto resolves per solid there
   const std::vector<Segment>& segments = traced.segments;
   const auto& mine = traced.hits;
   const auto ref = reference_intersect_scene(scene.solids, segments);

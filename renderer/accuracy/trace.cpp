@@ -28,10 +28,16 @@ Segment float_rounded(const Segment& s) { return {float_rounded(s.p), float_roun
 std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<Solid>& solids,
                                        const std::vector<Segment>& segments, Method method,
                                        const MethodOptions& options) {
+  return trace_segments(device, solids, segments, std::vector<Method>(solids.size(), method), options);
+}
+
+std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<Solid>& solids,
+                                       const std::vector<Segment>& segments, const std::vector<Method>& methods,
+                                       const MethodOptions& options) {
   std::vector<SegmentHit> best(segments.size());
   if (segments.empty()) return best;
   for (std::size_t s = 0; s < solids.size(); ++s) {
-    IntersectRequest request{solids[s], segments, method, options};
+    IntersectRequest request{solids[s], segments, methods.at(s), options};
     std::vector<SegmentHit> hits = intersect_hits(device, resolve_intersect(std::move(request)));
     for (std::size_t i = 0; i < hits.size(); ++i) {
       const int iterations = best[i].iterations + hits[i].iterations;
@@ -56,7 +62,8 @@ PixelTrace trace_pixels(RenderDevice& device, const Scene& scene, Method method)
     for (int x = 0; x < cam.width; ++x) out.segments.push_back(float_rounded(pixel_segment(cam, x, y)));
   method = resolved.method;
   if (!method_info(method).rasterized) {
-    out.hits = trace_segments(device, scene.solids, out.segments, method, scene.method_options);
+    // Each solid with the method that traces it in a render (auto: per solid).
+    out.hits = trace_segments(device, scene.solids, out.segments, resolved.solid_methods, scene.method_options);
     return out;
   }
   const Frame frame = render_frame(device, std::move(resolved), kOutDepth | kOutNormal | kOutEntry | kOutExit).frame;

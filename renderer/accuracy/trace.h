@@ -15,9 +15,13 @@ namespace tpps {
 std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<Solid>& solids,
                                        const std::vector<Segment>& segments, Method method,
                                        const MethodOptions& options);
+/// The same with a method per solid (`methods[s]` traces `solids[s]`).
+std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<Solid>& solids,
+                                       const std::vector<Segment>& segments, const std::vector<Method>& methods,
+                                       const MethodOptions& options);
 
 /// The pixel rays of `scene` (camera.h pixel_segment, float-rounded) and each one's answer
-/// from `method`: traced in segment mode, or for a rasterized method (tessellate) read from
+/// from `method` as a render resolves it (auto: per solid): traced in segment mode, or for a rasterized method (tessellate) read from
 /// the rendered image (its fragments compute the same rays in float on the GPU).
 struct PixelTrace {
   std::vector<Segment> segments;  // row 0 at the top

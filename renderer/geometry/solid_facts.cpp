@@ -23,6 +23,9 @@ SolidFacts solid_facts(const Solid& solid, bool with_face_bounds, const gl::Stop
     facts->faces = analyze_faces(solid, facts->bounds, stop);
   }
   if (with_face_bounds) facts->face_bounds = all_face_bounds(solid, facts->bounds, stop);
+  // Another thread may have stored the face boxes meanwhile: keep them.
+  if (!facts->face_bounds)
+    if (std::optional<SolidFacts> now = memo.find(key); now && now->face_bounds) facts->face_bounds = now->face_bounds;
   memo.put(std::move(key), *facts);
   return *facts;
 }

@@ -33,8 +33,15 @@ class SolidMemo {
     return std::nullopt;
   }
 
+  /// Stores `value` under `key`, replacing what the key held.
   void put(std::string key, T value) {
     std::lock_guard lock(mutex_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it)
+      if (it->first == key) {
+        key_bytes_ -= it->first.size();
+        entries_.erase(it);
+        break;
+      }
     key_bytes_ += key.size();
     entries_.emplace_front(std::move(key), std::move(value));
     while (entries_.size() > kEntries || (key_bytes_ > kKeyBytes && entries_.size() > 1)) {

@@ -356,18 +356,29 @@ void Driver::set_uniforms(GLuint program, const RenderPlan& plan) {
   check("setting uniforms");
 }
 
-void Driver::set_footprint(GLuint program, const RenderPlan& plan) {
-  const GLint count_loc = gl_.GetUniformLocation(program, shader::kFootprintCount);
-  if (count_loc < 0) return;  // a rasterized method's vertex program
+namespace {
+// A footprint polygon in normalized device coordinates (x, y pairs).
+std::vector<GLfloat> polygon_ndc(const std::vector<glm::dvec2>& polygon, const RenderPlan& plan) {
   std::vector<GLfloat> ndc;
-  if (plan.footprint)
-    for (const glm::dvec2& p : plan.footprint->polygon) {
-      ndc.push_back(static_cast<GLfloat>(2.0 * p.x / plan.width - 1.0));
-      ndc.push_back(static_cast<GLfloat>(2.0 * p.y / plan.height - 1.0));
-    }
-  gl_.Uniform1i(count_loc, static_cast<GLint>(ndc.size() / 2));
-  if (GLint loc = gl_.GetUniformLocation(program, shader::kFootprint); loc >= 0 && !ndc.empty())
-    gl_.Uniform2fv(loc, static_cast<GLsizei>(ndc.size() / 2), ndc.data());
+  for (const glm::dvec2& p : polygon) {
+    ndc.push_back(static_cast<GLfloat>(2.0 * p.x / plan.width - 1.0));
+    ndc.push_back(static_cast<GLfloat>(2.0 * p.y / plan.height - 1.0));
+  }
+  return ndc;
+}
+}  // namespace
+
+void Driver::upload_polygon(const std::vector<GLfloat>& ndc) {
+  if (footprint_count_loc_ < 0) return;
+  gl_.Uniform1i(footprint_count_loc_, static_cast<GLint>(ndc.size() / 2));
+  if (footprint_loc_ >= 0 && !ndc.empty()) gl_.Uniform2fv(footprint_loc_, static_cast<GLsizei>(ndc.size() / 2), ndc.data());
+}
+
+void Driver::set_footprint(GLuint program, const RenderPlan& plan) {
+  footprint_count_loc_ = gl_.GetUniformLocation(program, shader::kFootprintCount);
+  footprint_loc_ = gl_.GetUniformLocation(program, shader::kFootprint);
+  if (footprint_count_loc_ < 0) return;  // a rasterized method's vertex program
+  upload_polygon(plan.footprint ? polygon_ndc(plan.footprint->polygon, plan) : std::vector<GLfloat>{});
   check("setting the footprint");
 }
 
@@ -428,6 +439,8 @@ std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) 
   const std::size_t corners = plan.footprint ? plan.footprint->polygon.size() : 0;
   const GLsizei vertices = corners >= 3 ? 3 * static_cast<GLsizei>(corners - 2) : 3;  // (an empty footprint draws nothing)
   if (plan.footprint) clear_to_miss(plan);
+  std::vector<std::vector<GLfloat>> parts;  // plan.footprint_parts in NDC
+  for (const ScreenFootprint& part : plan.footprint_parts) parts.push_back(polygon_ndc(part.polygon, plan));
   gl_.Enable(GL_SCISSOR_TEST);
   std::uint64_t gpu_ns = 0;
   const int tile = std::max(4, plan.tile_size);
@@ -440,9 +453,16 @@ std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) 
         throw DrawCancelled(*deadline);
       }
       GLuint* pair = pair_of(issued);
-      gl_.Scissor(x, y, std::min(tile, area.x + area.width - x), std::min(tile, area.y + area.height - y));
+      const int tw = std::min(tile, area.x + area.width - x), th = std::min(tile, area.y + area.height - y);
+      gl_.Scissor(x, y, tw, th);
       gl_.QueryCounter(pair[0], GL_TIMESTAMP);
-      gl_.DrawArrays(GL_TRIANGLES, 0, vertices);
+      if (parts.empty()) gl_.DrawArrays(GL_TRIANGLES, 0, vertices);
+      for (std::size_t k = 0; k < parts.size(); ++k) {  // each solid's own polygon, where it meets the tile
+        const PixelRect& r = plan.footprint_parts[k].rect;
+        if (r.x >= x + tw || r.x + r.width <= x || r.y >= y + th || r.y + r.height <= y) continue;
+        upload_polygon(parts[k]);
+        gl_.DrawArrays(GL_TRIANGLES, 0, 3 * static_cast<GLsizei>(parts[k].size() / 2 - 2));
+      }
       gl_.QueryCounter(pair[1], GL_TIMESTAMP);
       gl_.Flush();
       if (issued > 0) gpu_ns += elapsed_ns(pair_of(issued - 1));
@@ -501,7 +521,12 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   const auto start = Clock::now();
   const std::uint64_t gpu_ns = plan.rasterized ? draw_rasterized(plan, stop) : draw_tiles(plan, stop);
   const double whole = static_cast<double>(plan.width) * plan.height;
-  stats.shaded_pixels = plan.rasterized ? 0 : std::llround(plan.footprint ? std::min(plan.footprint->area(), whole) : whole);
+  double shaded = plan.footprint ? plan.footprint->area() : whole;
+  if (!plan.footprint_parts.empty()) {
+    shaded = 0.0;
+    for (const ScreenFootprint& part : plan.footprint_parts) shaded += part.area();
+  }
+  stats.shaded_pixels = plan.rasterized ? 0 : std::llround(std::min(shaded, whole));
   gl_.Finish();
   stats.render_ms = ms_since(start);
   stats.gpu_ms = static_cast<double>(gpu_ns) / 1e6;

@@ -58,6 +58,8 @@ class Driver {
   void upload_segments(const RenderPlan& plan);
   void set_uniforms(GLuint program, const RenderPlan& plan);
   void set_footprint(GLuint program, const RenderPlan& plan);  // footprint.vert.glsl's polygon
+  void upload_polygon(const std::vector<float>& ndc);          // one polygon into u_footprint
+  GLint footprint_count_loc_ = -1, footprint_loc_ = -1;       // of the program drawing now
   void check(const char* what);
   void clear_to_miss(const RenderPlan& plan);  // every target to what a missing segment writes
   std::uint64_t draw_tiles(const RenderPlan& plan, const StopToken& stop);

@@ -243,14 +243,31 @@ RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl
   plan.height = scene.image.height;
   // Every solid adds its faces to each pixel's work: a tile of many solids is cut smaller,
   // so no single tile (which cannot be interrupted) holds the render thread for long.
-  // A solid traced by the closed form costs about a tenth of one traced by newton.
+  // A solid traced by the closed form costs about a quarter of one traced by newton (their
+  // tile sizes, 2048 and 512).
   double solid_cost = 0.0;
-  for (Method m : resolved.solid_methods) solid_cost += m == Method::Planes && method != Method::Planes ? 0.1 : 1.0;
+  for (Method m : resolved.solid_methods) solid_cost += m == Method::Planes && method != Method::Planes ? 0.25 : 1.0;
   plan.tile_size = std::max<int>(4, static_cast<int>(tile_size_for(method) / variant.samples_per_axis /
                                                      std::max(1.0, solid_cost)));
   plan.outputs = outputs;
   plan.flip_rows = true;
   if (!prog.hit_shapes.empty() && !plan.rasterized) plan.footprint = screen_footprint(cam, prog.hit_shapes);
+  if (plan.footprint && prog.hit_shapes.size() > 1) {  // the convex hull of solids apart shades the gaps
+    std::vector<ScreenFootprint> parts;
+    double covered = 0.0;
+    bool each = true;
+    for (const std::vector<glm::dvec3>& shape : prog.hit_shapes) {
+      std::optional<ScreenFootprint> part = screen_footprint(cam, {shape});
+      if (!part) {  // cannot happen when the whole has one; keep the whole then
+        each = false;
+        break;
+      }
+      if (part->polygon.size() < 3 || part->rect.empty()) continue;  // nothing of it on screen
+      covered += part->area();
+      parts.push_back(std::move(*part));
+    }
+    if (each && covered < 0.7 * plan.footprint->area()) plan.footprint_parts = std::move(parts);
+  }
   auto& u = plan.uniforms;
   u.push_back(ints("u_size", 2, {plan.width, plan.height}));
   u.push_back(floats("u_eye", 3, vec3f(prog.local(cam.eye))));

@@ -64,6 +64,11 @@ struct RenderPlan {
   /// solid; the rest is cleared to the miss values (what main.glsl writes there). Unset: the
   /// whole image (intersect mode, newton-fd, an eye at a solid's bounds).
   std::optional<ScreenFootprint> footprint;
+  /// Solids apart on screen: each solid's own footprint, drawn one after the other (a pixel
+  /// in two of them is shaded twice, to the same result), when together they cover clearly
+  /// less than `footprint`, which still gives the tiled rectangle and what is cleared. Empty:
+  /// draw `footprint`'s polygon.
+  std::vector<ScreenFootprint> footprint_parts;
 };
 
 /// Plan for an image of a resolved scene (its facts, method and camera; nothing is sampled
