@@ -33,7 +33,7 @@ struct Config {
   double delta = 1e-3;
   int max_iterations = 100;
   std::string sweep;   // which parameter this row sweeps ("" = defaults)
-  int tessellation = 32;  // tessellate: quads per face side
+  int tessellation = 32;  // tessellate, raster-newton: quads per face side
 };
 
 std::vector<Config> configs(bool faceted, bool quick) {
@@ -45,9 +45,14 @@ std::vector<Config> configs(bool faceted, bool quick) {
   // The baseline a user would reach for: the faces as N x N quads, rasterized. Flat faces
   // are exact at N = 1; curved ones converge as 1/N².
   c.push_back({"tessellate", "tessellate", 1e-3, 100, "", faceted ? 1 : 32});
+  // Curved solids: the coarse tessellation grown by its chord error, each fragment polished by
+  // Newton (N = 8 by default).
+  if (!faceted) c.push_back({"raster-newton", "raster-newton", 1e-3, 100, "", 8});
   if (!quick) {
-    if (!faceted)
+    if (!faceted) {
       for (int n : {4, 8, 16, 64, 128, 256, 512}) c.push_back({"tessellate", "tessellate", 1e-3, 100, "tessellation", n});
+      for (int n : {4, 16}) c.push_back({"raster-newton", "raster-newton", 1e-3, 100, "tessellation", n});
+    }
     c.push_back({"newton-fd", "newton-fd", 1e-2, 100, "delta"});
     c.push_back({"newton-fd", "newton-fd", 1e-4, 100, "delta"});
     c.push_back({"newton-fd", "newton-fd", 1e-3, 10, "max_iterations"});
@@ -84,6 +89,7 @@ json scene_with(json scene, const Config& c, int w, int h) {
   else scene["method"] = "newton";
   scene["method_options"] = {{"delta", c.delta}, {"max_iterations", c.max_iterations}};
   if (c.method == "tessellate") scene["method_options"] = {{"tessellation", c.tessellation}};
+  if (c.method == "raster-newton") scene["method_options"]["tessellation"] = c.tessellation;
   return scene;
 }
 
@@ -107,8 +113,8 @@ int main(int argc, char** argv) {
   app.add_flag("--end-to-end-only", end_to_end_only, "only the end-to-end rows (plan to encoded bytes, PNG and EXR)");
   bool encoders = false;
   app.add_flag("--encoders", encoders, "also every PNG and EXR compression on one 1080p frame (encode ms, bytes)");
-  app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march, tessellate)");
-  app.add_option("--scene", only_scenes, "only these scenes (repeatable; tetrahedron, prism, cylinder-sector)");
+  app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march, tessellate, raster-newton)");
+  app.add_option("--scene", only_scenes, "only these scenes (repeatable; tetrahedron, prism, cylinder-sector, or any examples/*.json name)");
   app.add_flag("--no-accuracy", no_accuracy, "skip the oracle comparison (timing experiments)");
   CLI11_PARSE(app, argc, argv);
 
@@ -177,7 +183,7 @@ int main(int argc, char** argv) {
                     {"sweep", c.sweep},
                     {"delta", c.delta},
                     {"max_iterations", c.max_iterations},
-                    {"tessellation", c.method == "tessellate" ? json(c.tessellation) : json(nullptr)},
+                    {"tessellation", plan.rasterized ? json(c.tessellation) : json(nullptr)},
                     {"compile_ms", first.stats.compile_ms},
                     {"render_ms", render_ms},
                     {"render_ms_min", *std::min_element(render.begin(), render.end())},

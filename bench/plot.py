@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLORS = {"exact": "tab:gray", "newton-fd": "tab:red", "newton": "tab:blue", "planes": "tab:green", "march": "tab:purple",
-          "tessellate": "tab:orange", "null": "black"}
+          "tessellate": "tab:orange", "raster-newton": "tab:cyan", "null": "black"}
 
 
 def speed_vs_accuracy(rows, out_path):

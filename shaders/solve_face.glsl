@@ -5,18 +5,20 @@ const float kBand = 1e-5;      // accept face parameters in [-kBand, 1 + kBand] 
 const float kBandT = 1e-6;     // and t in [-kBandT, 1 + kBandT]
 const float kStepTol = 4e-7;   // converged when the step is below this (parameters ~ 1)
 
-// Newton on F(x, y, t) = M(face; x, y) - (P + t D) from `seed`; true with the root in `root`
-// when it converged (it may lie outside [0, 1]). There, `normal` = dM/dx × dM/dy and
-// `inward` = the derivative along the fixed parameter, signed to point into the solid.
-bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, out vec3 root,
-                 out vec3 normal, out vec3 inward, inout int iterations) {
+// Newton on F(x, y, t) = M(face; x, y) - (P + t D) from `seed`, at most `max_iterations`
+// steps; true with the root in `root` when it converged (it may lie outside [0, 1]). There,
+// `normal` = dM/dx × dM/dy and `inward` = the derivative along the fixed parameter, signed to
+// point into the solid. `leave_early`: give up once the iterate is far outside the face (a
+// planar face's one root, or a polish from a seed that should be close: raster-newton).
+bool newton_face_steps(int solid, int face, vec3 P, vec3 D, vec3 seed, bool leave_early, int max_iterations,
+                       out vec3 root, out vec3 normal, out vec3 inward, inout int iterations) {
   vec3 s = seed;
   root = s;
   normal = vec3(0.0);
   inward = vec3(0.0);
   float inward_sign = (face & 1) == 0 ? 1.0 : -1.0;
   float residual_tol = 2e-7 * (length(P) + length(P + D));
-  for (int i = 0; i < u_max_iterations; ++i) {
+  for (int i = 0; i < max_iterations; ++i) {
     mat3 dM;
     vec3 F = solid_eval(solid, face_uvw(face, s.xy), dM) - (P + s.z * D);
     vec3 a, b;
@@ -42,10 +44,17 @@ bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, ou
       return true;
     }
     // A planar face has one root: once the iterate settles far outside the face, stop.
-    if (!curved && any(greaterThan(abs(s - 0.5), vec3(2.0)))) return false;
+    if (leave_early && any(greaterThan(abs(s - 0.5), vec3(2.0)))) return false;
     if (any(greaterThan(abs(s), vec3(1e4)))) return false;  // diverging
   }
   return false;
+}
+
+// newton_face_steps with method_options.max_iterations; `curved` faces may have several
+// roots, so the search goes on outside the face.
+bool newton_face(int solid, int face, vec3 P, vec3 D, vec3 seed, bool curved, out vec3 root,
+                 out vec3 normal, out vec3 inward, inout int iterations) {
+  return newton_face_steps(solid, face, P, D, seed, !curved, u_max_iterations, root, normal, inward, iterations);
 }
 
 bool in_band(vec3 s) {
@@ -74,11 +83,9 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
   return decided ? (along > 0.0 ? 1 : -1) : 0;
 }
 
-// Seed k on `face`: true with an accepted root (inside the watertight band, clamped to
-// [0, 1]) in `root`; `normal` and `inward` as for newton_face.
-bool face_root(int solid, int face, int k, vec3 P, vec3 D, vec2 span, bool curved, out vec3 root,
-               out vec3 normal, out vec3 inward, inout int iterations) {
-  if (!newton_face(solid, face, P, D, face_seed(k, span), curved, root, normal, inward, iterations)) return false;
+// Whether a converged root of `face` counts: inside the watertight band (then clamped to
+// [0, 1]), or where the face collapses, a root whose clamped parameters give the same point.
+bool accept_root(int solid, int face, vec3 P, vec3 D, inout vec3 root) {
   if (in_band(root)) {
     root = clamp(root, 0.0, 1.0);
     return true;
@@ -92,4 +99,12 @@ bool face_root(int solid, int face, int k, vec3 P, vec3 D, vec2 span, bool curve
   if (length(solid_point(solid, face_uvw(face, clamped.xy)) - X) > 1e-6 * (length(P) + length(P + D))) return false;
   root = clamped;
   return true;
+}
+
+// Seed k on `face`: true with an accepted root (inside the watertight band, clamped to
+// [0, 1]) in `root`; `normal` and `inward` as for newton_face.
+bool face_root(int solid, int face, int k, vec3 P, vec3 D, vec2 span, bool curved, out vec3 root,
+               out vec3 normal, out vec3 inward, inout int iterations) {
+  if (!newton_face(solid, face, P, D, face_seed(k, span), curved, root, normal, inward, iterations)) return false;
+  return accept_root(solid, face, P, D, root);
 }

@@ -4,6 +4,7 @@
 // collapsed, convex faceted planes) and, for the methods that skip face systems by box, the
 // per-face bounds. resolve_scene (renderer/resolve) computes them once per request; nothing
 // downstream samples the solid again.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <optional>
@@ -22,6 +23,9 @@ struct SolidFacts {
   FaceAnalysis faces;   // analyze_faces (reads `bounds`)
   /// all_face_bounds, when asked for (newton and march read them; planes does not).
   std::optional<std::vector<Bounds>> face_bounds;
+  /// face_curvature_bounds (face_curvature.h), for raster-newton's growth; resolve_scene
+  /// adds it when that method runs.
+  std::optional<std::array<double, 6>> face_curvature;
 };
 
 /// The facts of `solid`; `with_face_bounds` adds the per-face boxes. Results are kept by the

@@ -7,6 +7,7 @@
 
 #include "renderer/core/error.h"
 #include "renderer/geometry/face_planes.h"
+#include "renderer/plan/raster_growth.h"
 #include "renderer/plan/shader_codegen.h"
 #include "renderer/plan/shader_interface.h"
 #include "renderer/geometry/screen_footprint.h"
@@ -247,9 +248,10 @@ RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl
   u.push_back(floats("u_light_dir", 3, vec3f(light)));
   add_method_uniforms(scene.method_options, u);
   if (plan.rasterized) {
-    const int n = scene.method_options.tessellation;
+    const int n = tessellation_for(method, scene.method_options);
     u.push_back(ints("u_tessellation", 1, {n}));
-    plan.vertex_count = 36 * n * n;  // 6 faces x N² quads x 2 triangles x 3 corners
+    plan.vertex_count = 6 * method_info(method).vertices_per_quad * n * n;  // 6 faces x N² quads
+    if (method == Method::RasterNewton) u.push_back(floats("u_grow", 2, raster_growth_ndc(resolved, n)));
   }
   return plan;
 }

@@ -50,7 +50,7 @@ std::string assemble_fragment_program(const std::vector<Solid>& solids, Method m
 
 /// The vertex program: the screen footprint's triangle fan or a full-viewport triangle for
 /// the ray methods (footprint.vert.glsl); for a rasterized
-/// method (tessellate) the generated solids and the tessellating vertex stage.
+/// method (tessellate, raster-newton) the generated solids and its vertex stage (MethodInfo::vertex_file).
 std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features,
                            const gl::StopToken& stop = {});
 

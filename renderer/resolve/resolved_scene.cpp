@@ -1,5 +1,7 @@
 #include "renderer/resolve/resolved_scene.h"
 
+#include "renderer/geometry/face_curvature.h"
+
 namespace tpps {
 
 bool method_reads_face_bounds(Method method) { return method == Method::Newton || method == Method::March; }
@@ -20,6 +22,8 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
   r.method = asked != Method::Auto ? asked : all_convex_faceted ? Method::Planes : Method::Newton;
   if (may_need_face_bounds && method_reads_face_bounds(r.method))
     for (std::size_t i = 0; i < scene.solids.size(); ++i) r.facts[i] = solid_facts(scene.solids[i], true, stop);
+  if (r.method == Method::RasterNewton)  // how far its coarse tessellation must grow
+    for (std::size_t i = 0; i < scene.solids.size(); ++i) r.facts[i].face_curvature = face_curvature_bounds(scene.solids[i], stop);
   r.solid_methods.assign(scene.solids.size(), r.method);
   r.camera = resolve_camera(scene, bounds);
   r.scene = std::move(scene);

@@ -17,7 +17,12 @@ const std::vector<MethodInfo>& methods() {
       {Method::March, "march", "method_march.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
        "robust marching with bisection (curvilinear, non-convex; all intervals)", false},
       {Method::Tessellate, "tessellate", "method_tessellate.glsl", {}, true,
-       "baseline: faces cut into N x N quads (method_options.tessellation), rasterized with a depth test", true},
+       "baseline: faces cut into N x N quads (method_options.tessellation), rasterized with a depth test", true,
+       MethodInfo::Runs::Gpu, "tessellate.vert.glsl", 6, 32},
+      {Method::RasterNewton, "raster-newton", "method_raster_newton.glsl", {"solve_face.glsl"}, true,
+       "a coarse tessellation grown by its chord error, rasterized; each fragment's point polished by Newton "
+       "on its face (analytic Jacobian)", true,
+       MethodInfo::Runs::Gpu, "raster_newton.vert.glsl", 36, 8},
       {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)", false,
        MethodInfo::Runs::Cpu},
   };
@@ -28,6 +33,10 @@ const MethodInfo& method_info(Method method) {
   for (const MethodInfo& m : methods())
     if (m.method == method) return m;
   throw InternalError("unknown method enum");
+}
+
+int tessellation_for(Method method, const MethodOptions& options) {
+  return options.tessellation > 0 ? options.tessellation : method_info(method).default_tessellation;
 }
 
 std::string to_string(Method method) { return method_info(method).name; }

@@ -7,7 +7,7 @@
 
 namespace tpps {
 
-enum class Method { Auto, NewtonFd, Newton, Planes, March, Exact, Tessellate };
+enum class Method { Auto, NewtonFd, Newton, Planes, March, Exact, Tessellate, RasterNewton };
 
 struct MethodInfo {
   Method method;
@@ -25,6 +25,12 @@ struct MethodInfo {
   /// (renderer/api/frame_producer.h) is the one place that reads it.
   enum class Runs { Gpu, Cpu };
   Runs runs_on = Runs::Gpu;
+  /// Rasterized methods: the vertex stage (shaders/<file>) that makes the triangles, the
+  /// vertices it draws per quad of the N x N grid of each face, and N when
+  /// method_options.tessellation is not given.
+  std::string vertex_file = "";
+  int vertices_per_quad = 0;
+  int default_tessellation = 0;
 };
 
 /// Every method, in documentation order.

@@ -58,9 +58,13 @@ struct MethodOptions {
   double delta = 1e-3;
   int max_iterations = 100;
   int steps = 64;  // march: samples along the segment inside the solid's bounds
-  int tessellation = 32;  // tessellate: each face cut into N x N quads (2 N² triangles)
+  int tessellation = 0;  // rasterized methods: each face cut into N x N quads; 0 = the method's default
   bool double_precision = false;  // "precision": "double": planes clips in fp64 (GL 4.0)
 };
+
+/// N of a rasterized method's grid: method_options.tessellation when given, else the
+/// method's default (tessellate 32, raster-newton 8; methods.cpp).
+int tessellation_for(Method method, const MethodOptions& options);
 
 struct Light {
   std::optional<glm::dvec3> direction;  // direction the light travels; default: from the eye

@@ -176,17 +176,20 @@ MethodOptions parse_method_options(const json& value, const std::string& path) {
   return o;
 }
 
-// tessellate draws 12 N² triangles per solid (bounded before any GL work), one sample per pixel.
+// A rasterized method draws vertices_per_quad / 3 triangles for each of the 6 N² quads of
+// every solid (bounded before any GL work), one sample per pixel.
 void check_tessellate_options(const Scene& scene) {
-  const long long n = scene.method_options.tessellation;
-  const long long triangles = 12 * n * n * static_cast<long long>(scene.solids.size());
-  if (scene.method == Method::Tessellate && triangles > kMaxTessellationTriangles)
+  const MethodInfo& info = method_info(scene.method);
+  if (!info.rasterized) return;
+  const long long n = tessellation_for(scene.method, scene.method_options);
+  const long long triangles = 2LL * info.vertices_per_quad * n * n * static_cast<long long>(scene.solids.size());
+  if (triangles > kMaxTessellationTriangles)
     throw UserError("method_options.tessellation",
                     std::to_string(n) + " gives " + std::to_string(triangles) + " triangles for " +
                         std::to_string(scene.solids.size()) + " solid(s) (limit " +
                         std::to_string(kMaxTessellationTriangles) + "); use a smaller N");
-  if (scene.method == Method::Tessellate && scene.image.samples != 1)
-    throw UserError("image.samples", "tessellate rasterizes one sample per pixel; use 1 (or a ray method)");
+  if (scene.image.samples != 1)
+    throw UserError("image.samples", info.name + " rasterizes one sample per pixel; use 1 (or a ray method)");
 }
 
 CameraRequest parse_camera(const json& value, const std::string& path) {

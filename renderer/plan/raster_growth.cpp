@@ -1,0 +1,49 @@
+#include "renderer/plan/raster_growth.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "renderer/core/error.h"
+#include "renderer/geometry/face_curvature.h"
+
+namespace tpps {
+
+std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n) {
+  const ResolvedCamera& cam = resolved.camera;
+  const bool ortho = cam.projection == Projection::Orthographic;
+  const double margin_x = 2.0 * kGrowMarginPixels / cam.width, margin_y = 2.0 * kGrowMarginPixels / cam.height;
+  std::vector<float> out;
+  for (std::size_t s = 0; s < resolved.facts.size(); ++s) {
+    const SolidFacts& f = resolved.facts[s];
+    if (!f.face_curvature) throw InternalError("resolve_scene bounded no face curvature for raster-newton");
+    // Per unit of world length: how far NDC x and y may move at most inside the bounds.
+    double per_x = 1.0 / cam.extent_x, per_y = 1.0 / cam.extent_y;
+    if (!ortho) {
+      double w_min = INFINITY, sx = 0.0, sy = 0.0;
+      for (const glm::dvec3& c : f.bounds.corners()) {
+        const glm::dvec3 r = c - cam.eye;
+        const double w = glm::dot(r, cam.forward);
+        w_min = std::min(w_min, w);
+        sx = std::max(sx, std::abs(glm::dot(r, cam.right) / w));
+        sy = std::max(sy, std::abs(glm::dot(r, cam.up) / w));
+      }
+      if (!(w_min > 0.0))
+        throw UserError("camera",
+                        "raster-newton needs every solid in front of the eye (solids[" + std::to_string(s) +
+                            "] reaches the eye's plane); use newton",
+                        "not_renderable");
+      per_x = std::sqrt(1.0 + sx * sx) / (w_min * cam.extent_x);
+      per_y = std::sqrt(1.0 + sy * sy) / (w_min * cam.extent_y);
+    }
+    for (int face = 0; face < 6; ++face) {
+      const double e = chord_error((*f.face_curvature)[face], n);
+      out.push_back(static_cast<float>(std::min(4.0, e * per_x + margin_x)));
+      out.push_back(static_cast<float>(std::min(4.0, e * per_y + margin_y)));
+    }
+  }
+  return out;
+}
+
+}  // namespace tpps

@@ -1,0 +1,26 @@
+#pragma once
+// How far raster-newton grows its coarse tessellation on screen (shaders/raster_newton.vert.glsl
+// reads it as u_grow): per solid and face, NDC half widths (x, y) that move the projection of a
+// chord triangle onto every pixel whose ray meets the face patch over it.
+#include <vector>
+
+#include "renderer/resolve/resolved_scene.h"
+
+namespace tpps {
+
+/// Pixels added to the projected chord error: the pixel centre rule of the rasterizer and
+/// float32 rounding of the vertex positions.
+inline constexpr double kGrowMarginPixels = 1.0;
+
+/// 2 floats per face, 6 faces per solid, in scene order, for an N x N grid per face:
+///   ε = chord_error(K_face, N) (face_curvature.h) bounds |X − L| between a point X of the face
+///   and its chord point L, and both lie in the solid's bounds B (L in the hull of face points).
+///   Perspective: NDC x = (r·R)/(r·F)/e_x with r = p − eye, so along X→L it moves by at most
+///   ε·√(1 + s_x²)/(w·e_x), with w ≥ w_min = min over B's corners of (c − eye)·F and |s_x| ≤ the
+///   largest |s_x| of B's corners (s_x is linear-fractional: extreme at a vertex). Orthographic:
+///   ε/e_x. Plus kGrowMarginPixels, capped at 4 (beyond the screen). The same for y.
+/// Throws UserError (camera, not_renderable) when some solid's bounds reach the plane of a
+/// perspective eye (w_min ≤ 0: the projection is unbounded there); newton handles that.
+std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n);
+
+}  // namespace tpps

@@ -1,0 +1,45 @@
+// tpps fragment program of raster-newton: the grown coarse tessellation of
+// raster_newton.vert.glsl is rasterized, and each fragment polishes its seed — the face
+// parameters (x, y) and the ray parameter t of the rasterized point — with Newton on its
+// face system (solve_face.glsl, analytic Jacobian). A fragment whose polish does not converge
+// to a root inside the face (the watertight band) is discarded: the grown triangles cover
+// pixels the surface does not. The depth is the polished t, so the driver's two depth passes
+// (renderer/gl/driver.cpp draw_rasterized) keep the nearest root (colour, entry, normal) and
+// the farthest (exit), as for tessellate. Replaces main.glsl.
+
+in vec3 v_world;
+in vec2 v_xy;
+flat in int v_solid;
+flat in int v_face;
+
+const int kPolishIterations = 16;  // a seed within the chord error converges in a few steps
+
+void main() {
+  vec3 P, Q;
+  fragment_segment(vec2(0.5), P, Q);
+  vec3 D = Q - P;
+  int iterations = 0;
+  vec3 seed = vec3(v_xy, dot(v_world - P, D) / dot(D, D));
+  vec3 root, n, inward;
+  if (!newton_face_steps(v_solid, v_face, P, D, seed, true, min(u_max_iterations, kPolishIterations), root, n, inward,
+                         iterations) ||
+      !accept_root(v_solid, v_face, P, D, root))
+    discard;
+  float t = root.z;
+  gl_FragDepth = t;
+  vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
+  if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it
+  float lambert = max(dot(normal, -u_light_dir), 0.0);
+  out_color = color_output(vec4(solid_color(v_solid) * (0.15 + 0.85 * lambert), 1.0));
+  if (WRITE_DATA) {
+    vec3 uvw = face_uvw(v_face, root.xy);
+    out_depth = vec4(t * length(D) * u_length_unit, t, t, float(v_solid));  // .z (t_out) from the second pass
+    out_normal = vec4(normal, float(iterations));
+    out_entry = vec4(uvw, float(v_face));
+    out_exit = vec4(uvw, float(v_face));
+  }
+  if (WRITE_INTERVALS) {
+    out_more0 = vec4(t, -1.0, -1.0, -1.0);  // .x (out1) from the second pass
+    out_more1 = vec4(-1.0, -1.0, -1.0, 1.0);
+  }
+}

@@ -1,0 +1,195 @@
+// raster-newton (issue 13): the chord bound its growth rests on holds on real triangles; its
+// depth matches the CPU reference on the curved examples to 1e-6 with no hole and no
+// spurious pixel; without the growth holes appear (so the zero is not a test that cannot
+// fail); it draws camera images only.
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "tests/unit/test_device.h"
+
+#include "renderer/accuracy/curved_accuracy.h"
+#include "renderer/accuracy/trace.h"
+#include "renderer/api/render_api.h"
+#include "renderer/core/error.h"
+#include "renderer/geometry/camera.h"
+#include "renderer/geometry/face_curvature.h"
+#include "renderer/plan/render_plan.h"
+#include "renderer/reference/curved_reference.h"
+#include "renderer/resolve/resolved_scene.h"
+#include "renderer/scene/scene_json.h"
+
+namespace tpps {
+namespace {
+
+using testing::device;
+
+nlohmann::json example(const std::string& name) {
+  std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/" + name + ".json");
+  return nlohmann::json::parse(in);
+}
+
+Scene raster_scene(const std::string& name, int w, int h, int n = 0) {
+  nlohmann::json s = example(name);
+  s["image"]["width"] = w;
+  s["image"]["height"] = h;
+  s["method"] = "raster-newton";
+  if (n > 0) s["method_options"] = {{"tessellation", n}};
+  return parse_scene(s);
+}
+
+glm::dvec3 face_point(const Solid& solid, int face, double x, double y) {
+  const double c = face & 1;
+  const glm::dvec3 p = face < 2 ? glm::dvec3(c, x, y) : face < 4 ? glm::dvec3(x, c, y) : glm::dvec3(x, y, c);
+  return evaluate_point(solid, p.x, p.y, p.z);
+}
+
+TEST(RasterNewton, ChordBoundHoldsOnEveryTriangle) {
+  // The growth is ε = K/(4N²) with K from sampled second derivatives: every point of every
+  // chord triangle (both triangles of each quad, random barycentric points) must lie within ε
+  // of the face point with the same parameters, and the bound must not be loose by more than
+  // the safety factor and the triangle geometry (it is a bound, not a guess of 1e9).
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism"}) {
+    const Solid solid = parse_scene(example(name)).solids[0];
+    const std::array<double, 6> k = face_curvature_bounds(solid);
+    for (int n : {2, 8}) {
+      for (int face = 0; face < 6; ++face) {
+        SCOPED_TRACE(std::string(name) + " face " + std::to_string(face) + " N " + std::to_string(n));
+        const double bound = chord_error(k[face], n);
+        double worst = 0.0;
+        for (int qx = 0; qx < n; ++qx)
+          for (int qy = 0; qy < n; ++qy)
+            for (int tri = 0; tri < 2; ++tri) {
+              const glm::dvec2 c0(qx, qy), c1 = tri == 0 ? c0 + glm::dvec2(1, 0) : c0 + glm::dvec2(1, 1),
+                                          c2 = tri == 0 ? c0 + glm::dvec2(1, 1) : c0 + glm::dvec2(0, 1);
+              const glm::dvec3 m0 = face_point(solid, face, c0.x / n, c0.y / n),
+                               m1 = face_point(solid, face, c1.x / n, c1.y / n),
+                               m2 = face_point(solid, face, c2.x / n, c2.y / n);
+              for (int s = 0; s < 24; ++s) {
+                double a = unit(rng), b = unit(rng);
+                if (a + b > 1.0) a = 1.0 - a, b = 1.0 - b;
+                const glm::dvec2 p = (1.0 - a - b) * c0 + a * c1 + b * c2;
+                const glm::dvec3 chord = (1.0 - a - b) * m0 + a * m1 + b * m2;
+                worst = std::max(worst, glm::length(face_point(solid, face, p.x / n, p.y / n) - chord));
+              }
+            }
+        EXPECT_LE(worst, bound + 1e-12);  // double rounding of flat faces
+        if (worst > 1e-12) {
+          EXPECT_LE(bound, 40.0 * worst);
+        }
+      }
+    }
+  }
+}
+
+TEST(RasterNewton, CylinderCurvatureBound) {
+  // M = v (2 cos(πu/2), 2 sin(πu/2)) + w (0, 0, 3): on a face w = c, |M_uu| = 2 v (π/2)² ≤
+  // π²/2, |M_uv| = π, M_vv = 0, so K = 2 (π²/2 + π) (the safety factor 2); on u = c, M is
+  // linear in (v, w): K = 0.
+  const Solid solid = parse_scene(example("cylinder-sector")).solids[0];
+  const std::array<double, 6> k = face_curvature_bounds(solid);
+  const double pi = 3.14159265358979;
+  EXPECT_NEAR(k[4], kCurvatureSafety * (pi * pi / 2.0 + pi), 1e-9);
+  EXPECT_NEAR(k[5], k[4], 1e-12);
+  EXPECT_NEAR(k[0], 0.0, 1e-12);
+  EXPECT_NEAR(k[1], 0.0, 1e-12);
+}
+
+void expect_exact(const CurvedAccuracy& r) {
+  EXPECT_GT(r.hits_reference, r.pixels / 20);
+  EXPECT_EQ(r.holes, 0);
+  EXPECT_EQ(r.spurious, 0);
+  EXPECT_EQ(r.depth_off, 0);
+  EXPECT_LE(r.t_error.max, 1e-6);
+}
+
+TEST(RasterNewton, MatchesTheReferenceOnCurvedExamples) {
+  for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism"})
+    for (auto [w, h] : {std::pair{160, 120}, std::pair{640, 480}}) {
+      SCOPED_TRACE(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h));
+      const CurvedAccuracy r = run_curved_accuracy(device(), raster_scene(name, w, h), Method::RasterNewton);
+      expect_exact(r);
+    }
+}
+
+TEST(RasterNewton, CoarsestGridStaysExact) {
+  // N = 2: chords far from the arcs, so the growth is wide and the seeds are far; still exact.
+  for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism"}) {
+    SCOPED_TRACE(name);
+    expect_exact(run_curved_accuracy(device(), raster_scene(name, 160, 120, 2), Method::RasterNewton));
+  }
+}
+
+// Holes and spurious hits of `plan`'s image against the reference (as run_curved_accuracy).
+std::pair<long, long> mismatches(const ResolvedScene& resolved, const RenderPlan& plan) {
+  const Frame frame = device().draw(plan).frame;
+  const ResolvedCamera& cam = resolved.camera;
+  std::vector<Segment> segments;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) segments.push_back(float_rounded(pixel_segment(cam, x, y)));
+  const auto ref = reference_intersect_scene(resolved.scene.solids, segments);
+  long holes = 0, spurious = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const bool mine = hit_from_frame(frame, i).hit;
+    if (mine != ref[i].hit) (ref[i].hit ? holes : spurious) += 1;
+  }
+  return {holes, spurious};
+}
+
+TEST(RasterNewton, WithoutGrowthHolesAppear) {
+  // The same draw with u_grow set to zero (the bare chord triangles): pixels near the
+  // silhouettes and the face borders, whose rays meet the arc but miss the chords, are lost.
+  // With the growth the same plan has none.
+  for (const char* name : {"cylinder-sector", "sphere-sector"}) {
+    SCOPED_TRACE(name);
+    const ResolvedScene resolved = resolve_scene(raster_scene(name, 160, 120));
+    RenderPlan plan = plan_render(resolved, kOutDepth | kOutNormal | kOutEntry | kOutExit);
+    EXPECT_EQ(mismatches(resolved, plan), std::make_pair(0L, 0L));
+    bool found = false;
+    for (UniformValue& u : plan.uniforms)
+      if (u.name == "u_grow") {
+        found = true;
+        for (float& g : u.floats) g = 0.0f;
+      }
+    ASSERT_TRUE(found);
+    const auto [holes, spurious] = mismatches(resolved, plan);
+    EXPECT_GT(holes, 0);
+    EXPECT_EQ(spurious, 0);
+  }
+}
+
+TEST(RasterNewton, CameraImagesOnly) {
+  nlohmann::json request = {{"solid", example("cylinder-sector")["solids"][0]},
+                            {"segments", {{{0, 0, -1}, {0.5, 0.5, 4}}}},
+                            {"method", "raster-newton"}};
+  try {
+    parse_intersect_request(request);
+    FAIL() << "intersect accepted raster-newton";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.path(), "method");
+  }
+}
+
+TEST(RasterNewton, RefusesAnEyeInsideTheBounds) {
+  // A perspective eye inside a solid's bounds: the projection of the bounds is unbounded and
+  // the growth cannot be derived; a clear error instead of a wrong image.
+  nlohmann::json s = example("cylinder-sector");
+  s["camera"] = {{"eye", {0.5, 0.5, 1.5}}, {"target", {2, 2, 1.5}}};
+  s["method"] = "raster-newton";
+  s["image"] = {{"width", 32}, {"height", 24}};
+  try {
+    plan_render(resolve_scene(parse_scene(s)), kOutColor);
+    FAIL() << "planned raster-newton with the eye inside the bounds";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.path(), "camera");
+  }
+}
+
+}  // namespace
+}  // namespace tpps
