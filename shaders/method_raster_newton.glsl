@@ -4,8 +4,8 @@
 // face system (solve_face.glsl, analytic Jacobian). A fragment whose polish does not converge
 // to a root inside the face (the watertight band) is discarded: the grown triangles cover
 // pixels the surface does not. The depth is the polished t, so the driver's two depth passes
-// (renderer/gl/driver.cpp draw_rasterized) keep the nearest root (colour, entry, normal) and
-// the farthest (exit), as for tessellate. Replaces main.glsl.
+// (renderer/gl/driver.cpp draw_rasterized, which sets u_raster_pass) keep the nearest root
+// (colour, entry, normal) and the farthest (exit), as for tessellate. Replaces main.glsl.
 
 in vec3 v_world;
 in vec2 v_xy;
@@ -13,6 +13,9 @@ flat in int v_solid;
 flat in int v_face;
 
 const int kPolishIterations = 16;  // a seed within the chord error converges in a few steps
+const float kGrazing = 0.25;        // |cos| of ray and normal below which the face may hold a second root near
+
+uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthest (GL_GREATER)
 
 void main() {
   vec3 P, Q;
@@ -25,6 +28,21 @@ void main() {
                          iterations) ||
       !accept_root(v_solid, v_face, P, D, root))
     discard;
+  // Near a silhouette of the face the ray meets it twice, and both crossings may lie over one
+  // chord triangle, whose plane seeds only one of them: a grazing root sends the fragment to
+  // newton's full search on this face (its five seeds over the bounds span), and the pass
+  // keeps the nearest or the farthest root found.
+  vec2 span;
+  if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(v_solid, P, Q, span)) {
+    for (int k = 0; k < 5; ++k) {
+      vec3 r2, n2, inward2;
+      if (!face_root(v_solid, v_face, k, P, D, span, true, r2, n2, inward2, iterations)) continue;
+      if (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z) {
+        root = r2;
+        n = n2;
+      }
+    }
+  }
   float t = root.z;
   gl_FragDepth = t;
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);

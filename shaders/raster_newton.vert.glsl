@@ -1,18 +1,19 @@
 // tpps vertex program of raster-newton, assembled as #version + the generated solids
 // (solid_point) + face_param.glsl + this file. Like tessellate.vert.glsl there is no vertex
-// buffer: instance = solid, gl_VertexID picks face (6), quad (N x N) and one of the quad's
-// 36 vertices: its two triangles (6), then five strips of two triangles each (30) that grow
-// the tessellation so it covers every pixel whose ray meets the true face (api.md,
-// "raster-newton"):
-//   the chord triangle T of a quad differs from the face patch over it by at most ε (the
-//   chord bound, renderer/plan/raster_growth.cpp), so the pixel of a point X of the patch lies
-//   within u_grow (NDC half widths, ε projected plus one pixel) of the projection of T. The
-//   union of a face's projected triangles only needs growing where it ends: along the face's
-//   border and along fold edges (the two triangles of the edge project to the same side of
-//   it: a silhouette of the mesh). Each such edge gets a rectangle around it, grown by
-//   u_grow; every other strip is drawn with zero area (the rasterizer drops it).
-// Strips of quad (x, y): 0 its bottom edge, 1 its left edge, 2 its diagonal, 3 its top edge
-// (last row only), 4 its right edge (last column only), so each edge is drawn once.
+// buffer: instance = solid, gl_VertexID picks face (6), quad (N x N), one of the quad's two
+// chord triangles and one of that triangle's 21 vertices: the triangle itself (3), then one
+// rectangle (two triangles, 6) per edge, which grows the triangle so that the tessellation
+// covers every pixel whose ray meets the face (api.md, "raster-newton"):
+//   the chord triangle T differs from the face patch over it by at most ε (the chord bound,
+//   renderer/plan/raster_growth.cpp), so the pixel of a point X of the patch lies within
+//   u_grow (NDC half widths: ε projected, plus one pixel) of the projection of T. Where T's
+//   neighbour across an edge projects to the other side of it, a pixel just beyond the edge
+//   lies in the neighbour, which seeds the same sheet of the surface: no growth needed there.
+//   Along the face's border and along fold edges (both triangles on one side: a silhouette of
+//   the mesh, where a ray may meet the face twice, once per side) T's own rectangle covers
+//   the edge grown by u_grow, and its fragments carry T's plane extended (the point of T's
+//   plane on the pixel's ray and its extrapolated parameters): a seed on T's sheet. Other
+//   rectangles are drawn with zero area (the rasterizer drops them).
 
 uniform int u_tessellation;  // N: quads per face side
 uniform vec3 u_eye;          // camera, as in prelude.glsl
@@ -22,14 +23,17 @@ uniform vec3 u_up;
 uniform vec2 u_extent;
 uniform vec2 u_grow[NUM_SOLIDS * 6];  // per solid and face: how far to grow, NDC x and y
 
-out vec3 v_world;  // a point near M (chord or border point), interpolated: gives the seed's t
-out vec2 v_xy;     // the face parameters (x, y) there: the seed's (x, y)
+out vec3 v_world;  // a point of the chord triangle's plane, interpolated: gives the seed's t
+out vec2 v_xy;     // the face parameters (x, y) there (extrapolated): the seed's (x, y)
 flat out int v_solid;
 flat out int v_face;
 
-const int kVerticesPerQuad = 36;
-const ivec2 QUAD_CORNERS[6] = ivec2[](ivec2(0, 0), ivec2(1, 0), ivec2(1, 1), ivec2(0, 0), ivec2(1, 1), ivec2(0, 1));
-const int RECT_CORNERS[6] = int[](0, 1, 2, 0, 2, 3);  // two triangles over corners 0..3
+const int kVerticesPerQuad = 42;
+// The corners of the quad's two triangles, in order (edge e runs from corner e to e + 1).
+const ivec2 TRIANGLE_CORNERS[6] = ivec2[](ivec2(0, 0), ivec2(1, 0), ivec2(1, 1), ivec2(0, 0), ivec2(1, 1), ivec2(0, 1));
+// Across edge e of triangle t: the neighbour's third corner (relative to the quad) at 3 t + e.
+const ivec2 ACROSS[6] = ivec2[](ivec2(0, -1), ivec2(2, 1), ivec2(0, 1), ivec2(1, 0), ivec2(1, 2), ivec2(-1, 0));
+const int RECT_CORNERS[6] = int[](0, 1, 2, 0, 2, 3);  // two triangles over rectangle corners 0..3
 
 // The clip space of the pixel rays (api.md "Pixel rays"), as in tessellate.vert.glsl: x and y
 // are the image-plane coordinates over their half extents, w the distance along the view
@@ -47,6 +51,29 @@ float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 // Support of the box [-g.x, g.x] x [-g.y, g.y] along the unit direction d.
 float box_support(vec2 g, vec2 d) { return g.x * abs(d.x) + g.y * abs(d.y); }
 
+// The point of the plane of triangle (A, B, C) on the ray through NDC point s, with its
+// barycentric coordinates (b, c) of B and C; false when the plane is nearly edge-on to the
+// ray or the point lies far outside the triangle (then the caller keeps the edge's point).
+bool plane_point(vec2 s, vec3 A, vec3 B, vec3 C, out vec3 X, out vec2 bc) {
+  vec3 image = s.x * u_extent.x * u_right + s.y * u_extent.y * u_up;
+  vec3 origin = ORTHOGRAPHIC ? u_eye + image : u_eye;
+  vec3 dir = ORTHOGRAPHIC ? u_forward : u_forward + image;
+  vec3 e1 = B - A, e2 = C - A;
+  vec3 nrm = cross(e1, e2);
+  float along = dot(dir, nrm);
+  X = A;
+  bc = vec2(0.0);
+  if (!(abs(along) > 1e-4 * length(dir) * length(nrm))) return false;
+  float lambda = dot(A - origin, nrm) / along;
+  if (!(lambda > 0.0)) return false;
+  X = origin + lambda * dir;
+  vec3 d = X - A;
+  float a11 = dot(e1, e1), a12 = dot(e1, e2), a22 = dot(e2, e2);
+  float det = a11 * a22 - a12 * a12;
+  bc = vec2(a22 * dot(d, e1) - a12 * dot(d, e2), a11 * dot(d, e2) - a12 * dot(d, e1)) / det;
+  return all(lessThan(abs(bc), vec2(3.0)));
+}
+
 void main() {
   int n = u_tessellation;
   int per_face = kVerticesPerQuad * n * n;
@@ -55,55 +82,41 @@ void main() {
   int quad = k / kVerticesPerQuad;
   int j = k - quad * kVerticesPerQuad;
   ivec2 q = ivec2(quad % n, quad / n);
+  int tri = j / 21;
+  int r = j - 21 * tri;
   int solid = gl_InstanceID;
   v_solid = solid;
   v_face = face;
   float h = 1.0 / float(n);
-  if (j < 6) {  // the quad's two chord triangles
-    v_xy = vec2(q + QUAD_CORNERS[j]) * h;
+  if (r < 3) {  // the chord triangle
+    v_xy = vec2(q + TRIANGLE_CORNERS[3 * tri + r]) * h;
     v_world = solid_point(solid, face_uvw(face, v_xy));
     gl_Position = clip_of(v_world);
     return;
   }
-  int strip = (j - 6) / 6;
-  int corner = RECT_CORNERS[(j - 6) % 6];
-  // The edge a-b and the third corners o1, o2 of the triangles on either side of it (o2 is
-  // missing on the face border).
-  ivec2 a, b, o1, o2;
-  bool border;
-  if (strip == 0) {
-    a = q; b = q + ivec2(1, 0); o1 = q + ivec2(1, 1); o2 = q + ivec2(0, -1); border = q.y == 0;
-  } else if (strip == 1) {
-    a = q; b = q + ivec2(0, 1); o1 = q + ivec2(1, 1); o2 = q + ivec2(-1, 0); border = q.x == 0;
-  } else if (strip == 2) {
-    a = q; b = q + ivec2(1, 1); o1 = q + ivec2(1, 0); o2 = q + ivec2(0, 1); border = false;
-  } else if (strip == 3) {
-    a = q + ivec2(0, 1); b = q + ivec2(1, 1); o1 = q; o2 = o1; border = true;
-  } else {
-    a = q + ivec2(1, 0); b = q + ivec2(1, 1); o1 = q; o2 = o1; border = true;
-  }
-  if ((strip == 3 && q.y != n - 1) || (strip == 4 && q.x != n - 1)) {  // an inner edge, drawn by its other quad
-    v_xy = vec2(0.0);
-    v_world = vec3(0.0);
-    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
-    return;
-  }
-  vec2 xa = vec2(a) * h, xb = vec2(b) * h;
+  int edge = (r - 3) / 6;
+  int corner = RECT_CORNERS[(r - 3) % 6];
+  // Edge a-b of the triangle, its third corner c, the neighbour's third corner o.
+  vec2 xa = vec2(q + TRIANGLE_CORNERS[3 * tri + edge]) * h;
+  vec2 xb = vec2(q + TRIANGLE_CORNERS[3 * tri + (edge + 1) % 3]) * h;
+  vec2 xc = vec2(q + TRIANGLE_CORNERS[3 * tri + (edge + 2) % 3]) * h;
+  ivec2 o = q + ACROSS[3 * tri + edge];
+  bool border = any(lessThan(o, ivec2(0))) || any(greaterThan(o, ivec2(n)));
   vec3 wa = solid_point(solid, face_uvw(face, xa));
   vec3 wb = solid_point(solid, face_uvw(face, xb));
+  vec3 wc = solid_point(solid, face_uvw(face, xc));
   vec4 ca = clip_of(wa), cb = clip_of(wb);
   vec2 sa = ndc_of(ca), sb = ndc_of(cb);
   bool grow = border;
   if (!border) {
-    vec2 s1 = ndc_of(clip_of(solid_point(solid, face_uvw(face, vec2(o1) * h))));
-    vec2 s2 = ndc_of(clip_of(solid_point(solid, face_uvw(face, vec2(o2) * h))));
+    vec2 sc = ndc_of(clip_of(wc));
+    vec2 so = ndc_of(clip_of(solid_point(solid, face_uvw(face, vec2(o) * h))));
     // A fold when both third corners lie on one side of the edge; a zero (a degenerate
     // triangle, e.g. at a pole) counts as one too.
-    grow = cross2(sb - sa, s1 - sa) * cross2(sb - sa, s2 - sa) >= 0.0;
+    grow = cross2(sb - sa, sc - sa) * cross2(sb - sa, so - sa) >= 0.0;
   }
-  bool at_b = corner == 1 || corner == 2;
-  v_xy = at_b ? xb : xa;
-  v_world = at_b ? wb : wa;
+  v_xy = xa;
+  v_world = wa;
   if (!grow) {
     gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
     return;
@@ -113,8 +126,18 @@ void main() {
   d = dot(d, d) > 0.0 ? normalize(d) : vec2(1.0, 0.0);  // a collapsed edge: a box around the point
   vec2 across = vec2(-d.y, d.x);
   float along_ext = box_support(g, d), across_ext = box_support(g, across);
+  bool at_b = corner == 1 || corner == 2;
   vec2 p = at_b ? sb + d * along_ext : sa - d * along_ext;
   p += across * (corner >= 2 ? across_ext : -across_ext);
-  float w = at_b ? cb.w : ca.w;
+  vec3 X;
+  vec2 bc;
+  if (plane_point(p, wa, wb, wc, X, bc)) {  // the triangle's plane, extended to this corner
+    v_world = X;
+    v_xy = xa + bc.x * (xb - xa) + bc.y * (xc - xa);
+  } else {  // edge-on: the edge's end
+    v_world = at_b ? wb : wa;
+    v_xy = at_b ? xb : xa;
+  }
+  float w = ORTHOGRAPHIC ? 1.0 : dot(v_world - u_eye, u_forward);
   gl_Position = vec4(p * w, 0.0, w);
 }

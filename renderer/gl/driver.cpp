@@ -465,7 +465,11 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& s
   gl_.Enable(GL_DEPTH_TEST);
   gl_.DepthMask(GL_TRUE);
   std::uint64_t gpu_ns = 0;
+  GLint program = 0;
+  gl_.GetIntegerv(GL_CURRENT_PROGRAM, &program);
+  const GLint pass_loc = gl_.GetUniformLocation(static_cast<GLuint>(program), shader::kRasterPass);
   for (int pass = 0; pass < 2 && !stop_requested(stop); ++pass) {
+    if (pass_loc >= 0) gl_.Uniform1i(pass_loc, pass);  // which root a fragment keeps (raster-newton)
     const float far_depth = pass == 0 ? 1.0f : 0.0f;
     gl_.ClearBufferfv(GL_DEPTH, 0, &far_depth);
     gl_.DepthFunc(pass == 0 ? GL_LESS : GL_GREATER);

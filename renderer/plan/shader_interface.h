@@ -38,6 +38,7 @@ inline constexpr const char* kSegmentP = "u_seg_p";                 // sampler2D
 inline constexpr const char* kSegmentQ = "u_seg_q";
 inline constexpr const char* kFootprint = "u_footprint";            // vec2[], NDC polygon
 inline constexpr const char* kFootprintCount = "u_footprint_count";
+inline constexpr const char* kRasterPass = "u_raster_pass";         // int: rasterized methods' depth pass (0 nearest, 1 farthest)
 
 /// `#define LOC_<T> n` and `#define MISS_<T> vec4(...)` for every target (GLSL text).
 std::string glsl_interface();

@@ -22,7 +22,7 @@ const std::vector<MethodInfo>& methods() {
       {Method::RasterNewton, "raster-newton", "method_raster_newton.glsl", {"solve_face.glsl"}, true,
        "a coarse tessellation grown by its chord error, rasterized; each fragment's point polished by Newton "
        "on its face (analytic Jacobian)", true,
-       MethodInfo::Runs::Gpu, "raster_newton.vert.glsl", 36, 8},
+       MethodInfo::Runs::Gpu, "raster_newton.vert.glsl", 42, 8},
       {Method::Exact, "exact", "", {}, true, "CPU oracle in exact rational arithmetic (CGAL; convex faceted solids)", false,
        MethodInfo::Runs::Cpu},
   };
