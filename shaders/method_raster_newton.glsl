@@ -30,13 +30,16 @@ void main() {
     discard;
   // Near a silhouette of the face the ray meets it twice, and both crossings may lie over one
   // chord triangle, whose plane seeds only one of them: a grazing root sends the fragment to
-  // newton's full search on this face (its five seeds over the bounds span), and the pass
-  // keeps the nearest or the farthest root found.
+  // newton's search on this face (its five seeds over the bounds span, each capped like the
+  // polish), and the pass keeps the nearest or the farthest root found.
   vec2 span;
   if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(v_solid, P, Q, span)) {
     for (int k = 0; k < 5; ++k) {
       vec3 r2, n2, inward2;
-      if (!face_root(v_solid, v_face, k, P, D, span, true, r2, n2, inward2, iterations)) continue;
+      if (!newton_face_steps(v_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
+                             r2, n2, inward2, iterations) ||
+          !accept_root(v_solid, v_face, P, D, r2))
+        continue;
       if (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z) {
         root = r2;
         n = n2;
