@@ -1,5 +1,7 @@
 #include "renderer/resolve/resolved_scene.h"
 
+#include "renderer/geometry/face_curvature.h"
+
 namespace tpps {
 
 bool method_reads_face_bounds(Method method) { return method == Method::Newton || method == Method::March; }
@@ -25,6 +27,8 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
   if (may_need_face_bounds)
     for (std::size_t i = 0; i < scene.solids.size(); ++i)
       if (method_reads_face_bounds(r.solid_methods[i])) r.facts[i] = solid_facts(scene.solids[i], true, stop);
+  if (r.method == Method::RasterNewton)  // how far its coarse tessellation must grow
+    for (std::size_t i = 0; i < scene.solids.size(); ++i) r.facts[i].face_curvature = face_curvature_bounds(scene.solids[i], stop);
   r.camera = resolve_camera(scene, bounds);
   r.scene = std::move(scene);
   return r;
