@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "renderer/expr/expr.h"
+#include "renderer/expr/interval.h"
 #include "renderer/core/stop_token.h"
 
 namespace tpps::expr {
@@ -37,6 +38,13 @@ class Tape {
   /// points; throws gl::DrawCancelled when it says stop.
   void eval(const double* u, const double* v, const double* w, std::size_t count, const std::vector<int>& outputs,
             std::vector<double>& result, const gl::StopToken& stop = {}) const;
+
+  /// Interval enclosures (interval.h) of every slot over the box u ∈ box[0], v ∈ box[1],
+  /// w ∈ box[2]: slot s's enclosure is regs[s] (regs is resized to size()). Shared
+  /// subexpressions are evaluated once; numbers (folded ones too) are taken as points.
+  /// Returns whether every operation was defined everywhere on the box (defined_everywhere).
+  /// Defined in tape_interval.cpp.
+  bool eval_box(const Interval (&box)[3], std::vector<Interval>& regs) const;
 
  private:
   struct Ins {

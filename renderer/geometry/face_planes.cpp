@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "renderer/geometry/certified_facts.h"
 #include "renderer/geometry/solid_checks.h"
 #include "renderer/geometry/solid_memo.h"
 
@@ -62,6 +63,7 @@ std::string planes_bound_reason(const Solid& solid, const std::vector<FacePlane>
 
 FaceAnalysis analyze(const Solid& solid, const Bounds& b, const gl::StopToken& stop) {
   FaceAnalysis a;
+  const SolidEnclosure enclosure(solid);
   std::vector<glm::dvec3> uvw;
   for (int f = 0; f < 6; ++f) append_face_grid(f, uvw);
   const std::vector<glm::dvec3> m = SolidSampler(solid).points(uvw, stop);
@@ -102,9 +104,19 @@ FaceAnalysis analyze(const Solid& solid, const Bounds& b, const gl::StopToken& s
     bool planar = std::all_of(s.begin(), s.end(), [&](const glm::dvec3& x) {
       return std::abs(glm::dot(normal, x) - offset) <= tol;
     });
+    std::string why = "face " + face_label(f) + " is curved";
+    if (planar) {  // the samples lie on the plane: is all of the face on it?
+      const Certificate c = certify_on_plane(solid, enclosure, f, {f, normal, offset}, tol, stop);
+      planar = c.verdict == BoundSearch::Verdict::Holds;
+      if (c.verdict == BoundSearch::Verdict::Fails)
+        why += " between its samples (it leaves its plane by " + c.detail + ")";
+      else if (!planar)
+        why = "face " + face_label(f) + " could not be certified flat (its distance to its plane is bounded by " +
+              c.detail + " only)";
+    }
     a.face_planar[f] = planar;
     if (!planar) {
-      if (a.reason.empty()) a.reason = "face " + face_label(f) + " is curved";
+      if (a.reason.empty()) a.reason = why;
       continue;
     }
     if (glm::dot(normal, centroid) > offset) normal = -normal, offset = -offset;  // outward
@@ -120,6 +132,18 @@ FaceAnalysis analyze(const Solid& solid, const Bounds& b, const gl::StopToken& s
             break;
           }
   }
+  // The samples lie inside every plane: does all of every face?
+  for (const FacePlane& p : a.planes)
+    for (int f = 0; f < 6 && a.reason.empty(); ++f) {
+      if (f == p.face) continue;
+      const Certificate c = certify_inside_plane(solid, enclosure, f, p, tol, stop);
+      if (c.verdict == BoundSearch::Verdict::Fails)
+        a.reason = "the solid is not convex (face " + face_label(f) + " crosses the plane of face " +
+                   face_label(p.face) + " between the samples: by " + c.detail + ")";
+      else if (c.verdict == BoundSearch::Verdict::Undecided)
+        a.reason = "the solid could not be certified convex (face " + face_label(f) + " against the plane of face " +
+                   face_label(p.face) + ": bound " + c.detail + ")";
+    }
   if (a.reason.empty() && a.planes.size() < 4) a.reason = "fewer than 4 planar faces";
   if (a.reason.empty()) a.reason = planes_bound_reason(solid, a.planes, b, size, stop);
   a.convex_faceted = a.reason.empty();

@@ -27,9 +27,11 @@ struct FaceAnalysis {
   bool face_planar[6] = {};
 };
 
-/// Samples each face on a grid; planar within 1e-9 of the solid's size; convex when every
-/// sampled boundary point lies inside every face plane and the planes bound `bounds` (the
-/// solid's sampled_bounds). Polls `stop` (gl::DrawCancelled). Callers go through
+/// Samples each face on a grid to find candidate planes, then certifies them with interval
+/// enclosures (certified_facts.h): a face is planar when all of it provably lies within 1e-9
+/// of the solid's size of its plane (a face that cannot be proved flat counts as curved), and
+/// the solid convex when every face provably lies inside every face plane and the planes bound
+/// `bounds` (the solid's certified bounds). Polls `stop` (gl::DrawCancelled). Callers go through
 /// solid_facts (solid_facts.h), which runs this once per solid.
 FaceAnalysis analyze_faces(const Solid& solid, const Bounds& bounds, const gl::StopToken& stop = {});
 

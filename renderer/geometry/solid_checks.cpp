@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/core/error.h"
+#include "renderer/geometry/certified_facts.h"
 
 namespace tpps {
 
@@ -173,6 +174,7 @@ void check_weights_sum_to_one(const Solid& solid, const std::string& path, const
                               path + ".weights" + (k < solid.point_names.size() ? "." + solid.point_names[k] : ""));
   const std::vector<glm::dvec3> uvw = cube_grid_staggered(kGrid);
   const std::vector<double> f = SolidSampler(solid).weights(uvw, stop);
+  double max_magnitude = 0.0;
   for (std::size_t i = 0; i < uvw.size(); ++i) {
     double sum = 0.0, magnitude = 0.0;
     for (std::size_t k = 0; k < solid.weights.size(); ++k) {
@@ -186,7 +188,14 @@ void check_weights_sum_to_one(const Solid& solid, const std::string& path, const
                     uvw[i].x, uvw[i].y, uvw[i].z, sum);
       throw UserError(path + ".weights", buf);
     }
+    max_magnitude = std::max(max_magnitude, magnitude);
   }
+  // Between the samples: an interval search for a point where the sum leaves 1 (sums that are 1
+  // by an identity intervals cannot see, sin² + cos², stay undecided and pass on the samples).
+  const Certificate c = certify_weight_sum(SolidEnclosure(solid), 1e-9 * std::max(1.0, max_magnitude), stop);
+  if (c.verdict == BoundSearch::Verdict::Fails)
+    throw UserError(path + ".weights", "weights must sum to 1, but between the sample points the sum minus 1 is " +
+                                           c.detail);
 }
 
 void check_points_span_3d(const Solid& solid, const std::string& path) {

@@ -12,8 +12,9 @@
 
 namespace tpps {
 
-/// Weights must sum to 1: checked on a grid of parameter points; the error names the
-/// point and the sum. Throws UserError at `path` + ".weights" (and, first, what
+/// Weights must sum to 1: checked on a grid of parameter points, then between them by an
+/// interval search (certified_facts.h) that proves the sum is 1 or finds a point where it is
+/// not; the error names the point and the sum. Throws UserError at `path` + ".weights" (and, first, what
 /// check_weights_cost throws).
 void check_weights_sum_to_one(const Solid& solid, const std::string& path, const gl::StopToken& stop = {});
 

@@ -1,5 +1,6 @@
 #include "renderer/geometry/solid_facts.h"
 
+#include "renderer/geometry/certified_facts.h"
 #include "renderer/geometry/solid_memo.h"
 
 namespace tpps {
@@ -19,10 +20,11 @@ SolidFacts solid_facts(const Solid& solid, bool with_face_bounds, const gl::Stop
   if (facts && (facts->face_bounds || !with_face_bounds)) return *facts;
   if (!facts) {
     facts.emplace();
-    facts->bounds = sampled_bounds(solid, stop);
+    facts->bounds = certified_bounds(solid, SolidEnclosure(solid), sampled_bounds(solid, stop), stop);
     facts->faces = analyze_faces(solid, facts->bounds, stop);
   }
-  if (with_face_bounds) facts->face_bounds = all_face_bounds(solid, facts->bounds, stop);
+  if (with_face_bounds)
+    facts->face_bounds = certified_face_bounds(solid, SolidEnclosure(solid), all_face_bounds(solid, facts->bounds, stop), stop);
   // Another thread may have stored the face boxes meanwhile: keep them.
   if (!facts->face_bounds)
     if (std::optional<SolidFacts> now = memo.find(key); now && now->face_bounds) facts->face_bounds = now->face_bounds;

@@ -19,9 +19,10 @@ namespace tpps {
 
 /// The derived facts of one solid.
 struct SolidFacts {
-  Bounds bounds;        // sampled_bounds
+  Bounds bounds;        // sampled_bounds, grown until it provably holds the solid (certified_bounds)
   FaceAnalysis faces;   // analyze_faces (reads `bounds`)
-  /// all_face_bounds, when asked for (newton and march read them; planes does not).
+  /// all_face_bounds made certain (certified_face_bounds), when asked for (newton and march
+  /// read them; planes does not).
   std::optional<std::vector<Bounds>> face_bounds;
   /// face_curvature_bounds (face_curvature.h), for raster-newton's growth; resolve_scene
   /// adds it when that method runs.
@@ -30,7 +31,8 @@ struct SolidFacts {
 
 /// The facts of `solid`; `with_face_bounds` adds the per-face boxes. Results are kept by the
 /// solid's content (the last 128 solids), so a re-render of the same solid with another
-/// camera or method samples nothing. Polls `stop` (gl::DrawCancelled).
+/// camera or method samples nothing. Polls `stop` (gl::DrawCancelled). Throws UserError with
+/// an empty path (the caller names the solid) for a solid that no finite box holds.
 SolidFacts solid_facts(const Solid& solid, bool with_face_bounds, const gl::StopToken& stop = {});
 
 /// How often each sampling analysis has run in this process (misses of solid_facts' memo):

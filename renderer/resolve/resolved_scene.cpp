@@ -1,8 +1,21 @@
 #include "renderer/resolve/resolved_scene.h"
 
+#include "renderer/core/error.h"
 #include "renderer/geometry/face_curvature.h"
 
 namespace tpps {
+
+namespace {
+// solid_facts, its errors named after the solid (`path`).
+SolidFacts facts_at(const std::string& path, const Solid& solid, bool with_face_bounds, const gl::StopToken& stop) {
+  try {
+    return solid_facts(solid, with_face_bounds, stop);
+  } catch (const UserError& e) {
+    if (!e.path().empty()) throw;
+    throw UserError(path + ".weights", e.message(), e.kind());
+  }
+}
+}  // namespace
 
 bool method_reads_face_bounds(Method method) { return method == Method::Newton || method == Method::March; }
 
@@ -15,7 +28,7 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
   bool all_convex_faceted = true;
   std::vector<Bounds> bounds;
   for (const Solid& s : scene.solids) {
-    r.facts.push_back(solid_facts(s, false, stop));
+    r.facts.push_back(facts_at("solids[" + std::to_string(r.facts.size()) + "]", s, false, stop));
     all_convex_faceted = all_convex_faceted && r.facts.back().faces.convex_faceted;
     bounds.push_back(r.facts.back().bounds);
   }
@@ -26,7 +39,8 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
     r.solid_methods.push_back(asked != Method::Auto ? asked : f.faces.convex_faceted ? Method::Planes : Method::Newton);
   if (may_need_face_bounds)
     for (std::size_t i = 0; i < scene.solids.size(); ++i)
-      if (method_reads_face_bounds(r.solid_methods[i])) r.facts[i] = solid_facts(scene.solids[i], true, stop);
+      if (method_reads_face_bounds(r.solid_methods[i]))
+        r.facts[i] = facts_at("solids[" + std::to_string(i) + "]", scene.solids[i], true, stop);
   if (r.method == Method::RasterNewton)  // how far its coarse tessellation must grow
     for (std::size_t i = 0; i < scene.solids.size(); ++i) r.facts[i].face_curvature = face_curvature_bounds(scene.solids[i], stop);
   r.camera = resolve_camera(scene, bounds);
@@ -37,11 +51,11 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
 ResolvedIntersect resolve_intersect(IntersectRequest request, const gl::StopToken& stop) {
   gl::throw_if_stopped(stop);
   ResolvedIntersect r;
-  r.facts = solid_facts(request.solid, false, stop);
+  r.facts = facts_at("solid", request.solid, false, stop);
   r.method = request.method != Method::Auto ? request.method
              : r.facts.faces.convex_faceted   ? Method::Planes
                                               : Method::March;
-  if (method_reads_face_bounds(r.method)) r.facts = solid_facts(request.solid, true, stop);
+  if (method_reads_face_bounds(r.method)) r.facts = facts_at("solid", request.solid, true, stop);
   r.request = std::move(request);
   return r;
 }
