@@ -228,7 +228,11 @@ Interval apply_interval(Func func, Interval a, Interval b) {
     case Func::Cos: return cos_of(a);
     case Func::Tan: return tan_of(a);
     case Func::Asin: return increasing(a, -1.0, 1.0, [](double x) { return std::asin(x); });
-    case Func::Acos: return negate(increasing(negate(a), -1.0, 1.0, [](double x) { return -std::acos(-x); }));
+    case Func::Acos: {  // decreasing on [-1, 1]
+      a = intersect(a, {-1.0, 1.0});
+      if (a.is_empty()) return Interval::empty();
+      return libm(std::acos(a.hi), std::acos(a.lo));
+    }
     case Func::Atan: return increasing(a, -kInf, kInf, [](double x) { return std::atan(x); });
     case Func::Sqrt: return sqrt_of(a);
     case Func::Exp: {

@@ -9,7 +9,8 @@
 // tan, asin, acos, atan, exp, log and pow are within 1 ulp) — so the true real-number range of
 // the expression over the box lies inside the result. A value undefined in double (sqrt of a
 // negative, log of one, asin beyond ±1, a negative base to a fractional power) is left out: the
-// enclosure covers the points where the expression is defined, as the sample grids do.
+// enclosure covers the points where the expression is defined — every subexpression has a
+// value there; min/max of an undefined operand (which std::fmin would skip) count as undefined.
 // Numbers are taken at their double value, and so are constant subexpressions that
 // Tape folds (what every evaluation in the project, the GPU's aside, computes).
 #include "renderer/expr/expr.h"

@@ -184,6 +184,24 @@ Polynomial combine(const std::vector<std::pair<double, double>>& coeff_and_radiu
   return r;
 }
 
+Interval enclose(const Polynomial& p, const Interval (&box)[3], const AtomTable& atoms) {
+  std::vector<Interval> atom_range;
+  Interval sum = Interval::point(0.0);
+  for (const auto& [m, c] : p.terms) {
+    Interval term = Interval::point(c);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (m[i] == 0) continue;
+      if (i >= 3) {
+        while (atom_range.size() <= i - 3) atom_range.push_back(atoms.range(static_cast<int>(atom_range.size()), box));
+      }
+      const Interval base = i < 3 ? box[i] : atom_range[i - 3];
+      term = apply_interval(Op::Mul, term, apply_interval(Op::Pow, base, Interval::point(m[i])));
+    }
+    sum = apply_interval(Op::Add, sum, term);
+  }
+  return apply_interval(Op::Add, sum, {-p.error, p.error});
+}
+
 Polynomial restrict_to(const Polynomial& p, int var, int value, const AtomTable& atoms) {
   Polynomial r;
   for (const auto& [m, c] : p.terms) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "renderer/expr/expr.h"
+#include "renderer/expr/interval.h"
 
 namespace tpps::expr {
 
@@ -24,6 +25,8 @@ class AtomTable {
   /// max(1, bound on |atom i| over [0,1]³): the weight of the atom in the norm below.
   double weight(int i) const { return weights_.at(static_cast<std::size_t>(i)); }
   std::size_t size() const { return atoms_.size(); }
+  /// An enclosure of atom i over a box of (u, v, w).
+  Interval range(int i, const Interval (&box)[3]) const { return eval_interval(*atoms_.at(static_cast<std::size_t>(i)), box); }
 
  private:
   std::vector<NodePtr> atoms_;
@@ -52,6 +55,11 @@ std::optional<Polynomial> to_polynomial(const NodePtr& node, AtomTable& atoms);
 /// Σ cᵢ·pᵢ for constants cᵢ given with a radius of uncertainty (|true − given| ≤ radius).
 Polynomial combine(const std::vector<std::pair<double, double>>& coeff_and_radius, const std::vector<Polynomial>& ps,
                    const AtomTable& atoms);
+
+/// An enclosure of p over a box of (u, v, w): its monomials in interval arithmetic, the atoms by
+/// their own enclosures, the carried rounding bound added — after cancellation, so tight where
+/// intervals on the weights themselves are not.
+Interval enclose(const Polynomial& p, const Interval (&box)[3], const AtomTable& atoms);
 
 /// p with variable `var` (0..2) fixed at 0 or 1 (a parameter face), the rounding of the sums added.
 Polynomial restrict_to(const Polynomial& p, int var, int value, const AtomTable& atoms);

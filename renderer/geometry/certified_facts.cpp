@@ -96,7 +96,12 @@ Certificate certify_on_plane(const Solid& solid, const SolidEnclosure& e, int fa
 
 Certificate certify_inside_plane(const Solid& solid, const SolidEnclosure& e, int face, const FacePlane& plane,
                                  double tol, const gl::StopToken& stop) {
-  const BoundSearch s = max_at_most(e, plane_form(solid, plane, 1.0), ParamBox::face(face), tol, kInsideBudget, stop);
+  const LinearForm g = plane_form(solid, plane, 1.0);
+  // The expanded form cancels what the weights share (M = (4u(1−u), v, w): the omitted weight
+  // holds −4u(1−u) again): its enclosure over the face may already settle it.
+  if (const std::optional<expr::Polynomial> p = e.polynomial(g); p && e.polynomial_range(e.on_face(*p, face), face).hi <= tol)
+    return {Verdict::Holds, ""};
+  const BoundSearch s = max_at_most(e, g, ParamBox::face(face), tol, kInsideBudget, stop);
   return {s.verdict, s.verdict == Verdict::Holds ? "" : where(s)};
 }
 

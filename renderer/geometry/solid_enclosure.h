@@ -70,6 +70,11 @@ class SolidEnclosure {
   std::optional<expr::Polynomial> polynomial(const LinearForm& g) const;
   /// The bound on |p| over [0,1]³ (its norm, rounding included).
   double polynomial_bound(const expr::Polynomial& p) const { return p.norm(atoms_) + p.error; }
+  /// An enclosure of p over parameter face `face`.
+  expr::Interval polynomial_range(const expr::Polynomial& p, int face) const {
+    const ParamBox b = ParamBox::face(face);
+    return expr::enclose(p, b.range, atoms_);
+  }
   /// p on parameter face `face`.
   expr::Polynomial on_face(const expr::Polynomial& p, int face) const {
     return expr::restrict_to(p, face / 2, face & 1, atoms_);
