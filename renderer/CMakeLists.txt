@@ -25,7 +25,7 @@ target_compile_definitions(tpps_core PUBLIC TPPS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(tpps_core
   PUBLIC nlohmann_json::nlohmann_json glm::glm
   PRIVATE OpenGL::EGL glslang::glslang glslang::glslang-default-resource-limits
-          OpenImageIO::OpenImageIO PNG::PNG ZLIB::ZLIB PkgConfig::LIBDEFLATE Threads::Threads ${CMAKE_DL_LIBS})
+          OpenImageIO::OpenImageIO OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB PkgConfig::LIBDEFLATE Threads::Threads ${CMAKE_DL_LIBS})
 if(OSMESA_FOUND)
   target_include_directories(tpps_core PRIVATE ${OSMESA_INCLUDE_DIRS})
   target_compile_definitions(tpps_core PRIVATE TPPS_HAVE_OSMESA_HEADER=1)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "renderer/image/frame_pool.h"
 #include "renderer/image/image_encode.h"
 #include "renderer/plan/render_plan.h"
 
@@ -48,7 +49,7 @@ RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image) {
   ImageMetadata meta{{"renderer", out.stats.renderer}, {"backend", out.stats.backend}, {"method", to_string(out.method)}};
   out.bytes = encode_image(drawn.frame, image, meta);
   out.content_type = image.format == ImageFormat::Png ? "image/png" : "image/x-exr";
-  drawn.frame = Frame{};  // the pixels go now, not when the caller's copy of `drawn` does
+  frame_pool().give(std::move(drawn.frame));  // the next read-back reuses the buffers (no page faults)
   out.encode_ms = ms_since(start);
   return out;
 }

@@ -9,6 +9,20 @@
 
 namespace tpps {
 
+/// Reserves room for `n` elements in an empty `v` without touching it (for appending: no zero
+/// fill), advised like resize_large.
+template <class T>
+void reserve_large(std::vector<T>& v, std::size_t n) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::size_t bytes = n * sizeof(T);
+  if (v.capacity() >= n) return;
+  v.reserve(n);
+  if (bytes < (std::size_t{4} << 20)) return;
+  const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1), last = (begin + bytes) & ~(kHuge - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+}
+
 /// Resizes `v` to `n` (value-initialized) elements; a buffer of 4 MiB or more is advised to
 /// use huge pages (madvise MADV_HUGEPAGE, where the kernel allows it) before it is touched.
 template <class T>

@@ -14,7 +14,7 @@
 
 #include "renderer/core/error.h"
 #include "renderer/gl/glsl_validate.h"
-#include "renderer/core/large_buffer.h"
+#include "renderer/image/frame_pool.h"
 
 namespace tpps::gl {
 
@@ -575,28 +575,28 @@ void Driver::read_back(const RenderPlan& plan, Frame& frame) {
     if (plan.flip_rows && !invert) flip_in_place(out, row_bytes, plan.height);
   };
   if (plan.outputs & kOutColor8) {
-    resize_large(frame.color8, pixels * 4);
+    frame_pool().take(frame.color8, pixels * 4);
     read(shader::kColor, GL_RGBA, GL_UNSIGNED_BYTE, frame.color8.data(), w * 4);
   } else if (plan.outputs & kOutColorHalf) {
-    resize_large(frame.color16, pixels * 4);
+    frame_pool().take(frame.color16, pixels * 4);
     read(shader::kColor, GL_RGBA, GL_HALF_FLOAT, frame.color16.data(), w * 8);
   } else if (plan.outputs & kOutColor) {
-    resize_large(frame.color, pixels * 4);
+    frame_pool().take(frame.color, pixels * 4);
     read(shader::kColor, GL_RGBA, GL_FLOAT, frame.color.data(), w * 16);
   }
   if (plan.outputs & kOutZ) {
-    resize_large(frame.z, pixels);
+    frame_pool().take(frame.z, pixels);
     read(shader::kDepth, GL_RED, GL_FLOAT, frame.z.data(), w * 4);
   }
   std::vector<float>* groups[5] = {nullptr, &frame.depth, &frame.normal, &frame.entry, &frame.exit};
   for (int i = 1; i < 5; ++i) {
     if (!(plan.outputs & (1u << i))) continue;
-    resize_large(*groups[i], pixels * 4);
+    frame_pool().take(*groups[i], pixels * 4);
     read(i, GL_RGBA, GL_FLOAT, groups[i]->data(), w * 16);
   }
   if (invert) gl_.PixelStorei(kPackInvertMesa, GL_FALSE);
   if (plan.outputs & kOutIntervals) {  // targets 5 and 6 interleaved per pixel (8 floats)
-    resize_large(frame.more, pixels * 8);
+    frame_pool().take(frame.more, pixels * 8);
     std::vector<float> rows(pixels * 4);
     for (int t = 0; t < 2; ++t) {
       gl_.ReadBuffer(GL_COLOR_ATTACHMENT0 + shader::kMore0 + t);

@@ -9,34 +9,20 @@
 
 #include <png.h>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/half.h>
+#include <Imath/half.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 
 #include "renderer/core/error.h"
 #include "renderer/core/large_buffer.h"
 #include "renderer/image/png_bands.h"
 
 namespace tpps {
-
-namespace {
-
-void add_metadata(OIIO::ImageSpec& spec, const ImageMetadata& meta) {
-  spec.attribute("Software", std::string("tpps ") + TPPS_VERSION);
-  for (const auto& [key, value] : meta) spec.attribute("tpps:" + key, value);
-}
-
-// The EXR writer's worker threads, set once for the process (OpenEXR compresses blocks of
-// scanlines in parallel; OIIO's default pool size is not documented to follow the cores).
-void set_exr_threads() {
-  static const bool once = [] {
-    OIIO::attribute("exr_threads", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    return true;
-  }();
-  (void)once;
-}
-
-}  // namespace
 
 namespace {
 
@@ -162,6 +148,48 @@ std::vector<std::string> exr_channel_names(unsigned channels) {
   return names;
 }
 
+namespace {
+// Imf output into a byte vector: appends (the common case) copy without a zero fill; the
+// line offset table OpenEXR writes back at the end overwrites in place.
+class VectorOStream final : public Imf::OStream {
+ public:
+  explicit VectorOStream(std::vector<unsigned char>& bytes) : Imf::OStream("image.exr"), bytes_(bytes) {}
+  void write(const char c[], int n) override {
+    const auto* p = reinterpret_cast<const unsigned char*>(c);
+    const std::size_t count = static_cast<std::size_t>(n);
+    const std::size_t inside = pos_ < bytes_.size() ? std::min(count, bytes_.size() - pos_) : 0;
+    if (pos_ > bytes_.size()) bytes_.resize(pos_);
+    std::memcpy(bytes_.data() + pos_, p, inside);
+    bytes_.insert(bytes_.end(), p + inside, p + count);
+    pos_ += count;
+  }
+  std::uint64_t tellp() override { return pos_; }
+  void seekp(std::uint64_t pos) override { pos_ = pos; }
+
+ private:
+  std::vector<unsigned char>& bytes_;
+  std::size_t pos_ = 0;
+};
+
+// OpenEXR compresses blocks of scanlines on its global worker pool: one thread per core
+// (OpenImageIO, reading EXRs, may have set another count since).
+void set_exr_threads() {
+  const int want = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (Imf::globalThreadCount() != want) Imf::setGlobalThreadCount(want);
+}
+
+Imf::Compression imf_compression(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::None: return Imf::NO_COMPRESSION;
+    case ExrCompression::Rle: return Imf::RLE_COMPRESSION;
+    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    case ExrCompression::Zips: break;
+  }
+  return Imf::ZIPS_COMPRESSION;
+}
+}  // namespace
+
 std::vector<unsigned char> encode_exr(const Frame& frame, const ImageMetadata& meta, unsigned channels,
                                       ExrCompression compression) {
   channels &= kChAll;
@@ -173,82 +201,52 @@ std::vector<unsigned char> encode_exr(const Frame& frame, const ImageMetadata& m
       ((channels & (kChFace | kChUvw)) && frame.entry.empty()))
     throw InternalError("encode_exr: frame lacks channels");
   set_exr_threads();
-  const std::size_t n = static_cast<std::size_t>(frame.width) * frame.height;
-  // Each file channel: its name, whether it is half, and where its floats come from.
-  struct Source {
-    const float* floats = nullptr;           // float source (stride floats per pixel)
-    const std::uint16_t* halves = nullptr;   // half source (4 per pixel)
-    std::size_t stride = 4;
-  };
-  std::vector<std::string> names;
-  std::vector<OIIO::TypeDesc> formats;
-  std::vector<Source> sources;
-  std::vector<std::size_t> offsets;  // byte offset of each channel in a pixel
+  // OpenEXR reads each channel straight from the frame's buffers (a slice: base, x and y
+  // strides); nothing is laid out here first.
+  const std::size_t w = static_cast<std::size_t>(frame.width);
+  Imf::Header header(frame.width, frame.height);
+  header.compression() = imf_compression(compression);
+  header.zipCompressionLevel() = 1;  // zip/zips: on render data ~2x quicker than the default level, ~15 % larger
+  header.insert("Software", Imf::StringAttribute(std::string("tpps ") + TPPS_VERSION));
+  for (const auto& [key, value] : meta) header.insert("tpps:" + key, Imf::StringAttribute(value));
+  Imf::FrameBuffer slices;
   std::size_t pixel_bytes = 0;
-  auto add = [&](std::size_t k, Source src, bool half) {
+  auto add = [&](std::size_t k, Imf::PixelType type, const void* base, std::size_t stride) {
     if (!(channels & channel_bit(k))) return;
-    names.push_back(exr_channel_names()[k]);
-    formats.push_back(half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    sources.push_back(src);
-    offsets.push_back(pixel_bytes);
-    pixel_bytes += half ? 2 : 4;
+    const std::string& name = exr_channel_names()[k];
+    header.channels().insert(name, Imf::Channel(type));
+    slices.insert(name, Imf::Slice(type, static_cast<char*>(const_cast<void*>(base)), stride, stride * w));
+    pixel_bytes += type == Imf::HALF ? 2 : 4;
   };
-  // Component c of a group with 4 per pixel (null for a group the frame does not have).
-  auto group = [](const std::vector<float>& v, std::size_t c) { return Source{v.empty() ? nullptr : v.data() + c, nullptr, 4}; };
-  for (std::size_t c = 0; c < 4; ++c)
-    add(c, frame.color16.empty() ? group(frame.color, c) : Source{nullptr, frame.color16.data() + c, 4}, true);
-  add(4, frame.z.empty() ? group(frame.depth, 0) : Source{frame.z.data(), nullptr, 1}, false);
-  for (std::size_t c = 0; c < 4; ++c) add(5 + c, group(frame.normal, c), false);  // N.xyz, iterations
-  add(9, group(frame.entry, 3), false);                                         // face
-  for (std::size_t c = 0; c < 3; ++c) add(10 + c, group(frame.entry, c), false);  // u v w
-
-  OIIO::ImageSpec spec(frame.width, frame.height, static_cast<int>(names.size()), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = names;
-  spec.channelformats = formats;
-  spec.alpha_channel = -1;
-  spec.z_channel = -1;
-  for (std::size_t ch = 0; ch < names.size(); ++ch) {
-    if (names[ch] == "A") spec.alpha_channel = static_cast<int>(ch);
-    if (names[ch] == "Z") spec.z_channel = static_cast<int>(ch);
+  // Float colour (CPU methods) is halved here: OpenEXR writes a slice only at its channel's type.
+  std::vector<std::uint16_t> halves;
+  if (frame.color16.empty() && !frame.color.empty() && (channels & kChColor)) {
+    halves.resize(frame.color.size());
+    for (std::size_t i = 0; i < halves.size(); ++i) halves[i] = Imath::half(frame.color[i]).bits();
   }
-  // zip/zips at zlib level 1: on render data ~2x quicker than the default level, ~15 % larger.
-  const std::string name = to_string(compression);
-  spec.attribute("compression", name == "zip" || name == "zips" ? name + ":1" : name);
-  add_metadata(spec, meta);
+  const std::uint16_t* color16 = frame.color16.empty() ? halves.data() : frame.color16.data();
+  for (std::size_t c = 0; c < 4; ++c) add(c, Imf::HALF, color16 + c, 8);
+  if (!frame.z.empty()) add(4, Imf::FLOAT, frame.z.data(), 4);
+  else if (!frame.depth.empty()) add(4, Imf::FLOAT, frame.depth.data(), 16);
+  // Component c of a four-float group (absent groups were refused above when asked for).
+  auto group = [&](std::size_t k, const std::vector<float>& v, std::size_t c) {
+    if (!v.empty()) add(k, Imf::FLOAT, v.data() + c, 16);
+  };
+  for (std::size_t c = 0; c < 4; ++c) group(5 + c, frame.normal, c);  // N.xyz, iterations
+  group(9, frame.entry, 3);                                            // face
+  for (std::size_t c = 0; c < 3; ++c) group(10 + c, frame.entry, c);  // u v w
 
   std::vector<unsigned char> bytes;
-  if (compression == ExrCompression::None) resize_large(bytes, n * pixel_bytes + (64u << 10)), bytes.clear();
-  OIIO::Filesystem::IOVecOutput proxy(bytes);
-  auto out = OIIO::ImageOutput::create("image.exr", &proxy);
-  if (!out || !out->open("image.exr", spec))
-    throw InternalError("encoding image.exr failed: " + (out ? out->geterror() : OIIO::geterror()));
-  // Interleaved a band of rows at a time into one small buffer (cache-resident, reused), each
-  // band 16 compression blocks deep so OpenEXR's threads share it.
-  const int band = 256;
-  const std::size_t w = static_cast<std::size_t>(frame.width);
-  std::vector<unsigned char> rows(w * std::min(band, frame.height) * pixel_bytes);
-  for (int y0 = 0; y0 < frame.height; y0 += band) {
-    const int y1 = std::min(frame.height, y0 + band);
-    const std::size_t p0 = w * y0, count = w * (y1 - y0);
-    for (std::size_t i = 0; i < count; ++i) {
-      unsigned char* dst = rows.data() + i * pixel_bytes;
-      const std::size_t p = p0 + i;
-      for (std::size_t ch = 0; ch < sources.size(); ++ch) {
-        const Source& src = sources[ch];
-        if (src.halves) {
-          std::memcpy(dst + offsets[ch], src.halves + 4 * p, 2);
-        } else if (formats[ch] == OIIO::TypeDesc::HALF) {
-          const std::uint16_t h = half(src.floats[src.stride * p]).bits();
-          std::memcpy(dst + offsets[ch], &h, 2);
-        } else {
-          std::memcpy(dst + offsets[ch], src.floats + src.stride * p, 4);
-        }
-      }
-    }
-    if (!out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::UNKNOWN, rows.data()))
-      throw InternalError("encoding image.exr failed: " + out->geterror());
+  const std::size_t raw = w * static_cast<std::size_t>(frame.height) * pixel_bytes;
+  reserve_large(bytes, (compression == ExrCompression::None ? raw : raw / 8) + (64u << 10));
+  try {
+    VectorOStream stream(bytes);
+    Imf::OutputFile out(stream, header, Imf::globalThreadCount());
+    out.setFrameBuffer(slices);
+    out.writePixels(frame.height);
+  } catch (const std::exception& e) {
+    throw InternalError(std::string("encoding image.exr failed: ") + e.what());
   }
-  if (!out->close()) throw InternalError("encoding image.exr failed: " + out->geterror());
   return bytes;
 }
 

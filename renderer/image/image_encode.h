@@ -1,6 +1,7 @@
 #pragma once
-// Frame -> PNG or EXR bytes, in memory (OpenImageIO with an IOVecOutput proxy). Runs on the
-// caller's thread (HTTP worker, batch pool), never on the render thread.
+// Frame -> PNG or EXR bytes, in memory (PNG: libpng and png_bands; EXR: OpenEXR, reading the
+// frame's buffers in place). Runs on the caller's thread (HTTP worker, batch pool), never on
+// the render thread.
 #include <map>
 #include <string>
 #include <vector>

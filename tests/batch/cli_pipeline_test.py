@@ -114,19 +114,12 @@ def image_info(p):
     return int(m.group(1)), int(m.group(2)), [c.split(" (")[0].strip() for c in ch.group(1).split(",")] if ch else []
 
 
-def without_datetime(data):
-    """EXR bytes with the value of the capDate header attribute zeroed: OpenImageIO stamps the
-    time of writing (to the second) into every EXR, the one thing two renders may not share."""
-    key = b"capDate\x00string\x00"
-    at = data.find(key)
-    check(at >= 0, "an EXR header has capDate")
-    start = at + len(key)
-    size = int.from_bytes(data[start:start + 4], "little")
-    return data[:start + 4] + b"\x00" * size + data[start + 4 + size:]
-
-
 def same_bytes(fmt, a, b):
-    return (without_datetime(a) == without_datetime(b)) if fmt == "exr" else a == b
+    """Byte-identical, EXR too: tpps writes EXRs with OpenEXR and no time stamp (OpenImageIO,
+    which wrote them before, stamped a capDate to the second)."""
+    if fmt == "exr":
+        check(b"capDate\x00" not in a, "an EXR header carries no time stamp (capDate)")
+    return a == b
 
 
 def same_pixels(a, b):
@@ -151,7 +144,7 @@ def test_stdout_image():
         check(p.stdout.strip() == f.encode(), "with a file, stdout names it")
         p = run("render", scene, "-o", "-", "--format", fmt, expect=0)
         check(same_bytes(fmt, p.stdout, open(f, "rb").read()),
-              f"{fmt}: stdout is byte-identical to the file output (EXR: but for the capDate stamp)")
+              f"{fmt}: stdout is byte-identical to the file output")
         piped = path("piped." + fmt)
         open(piped, "wb").write(p.stdout)
         w, h, channels = image_info(piped)

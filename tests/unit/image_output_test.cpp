@@ -10,6 +10,7 @@
 #include <OpenImageIO/half.h>
 #include <OpenImageIO/imageio.h>
 
+#include "renderer/image/frame_pool.h"
 #include "renderer/image/image_encode.h"
 #include "renderer/api/render_api.h"
 #include "renderer/plan/render_plan.h"
@@ -164,6 +165,47 @@ TEST(ImageOutput, ExrChannelsHaveTheDocumentedTypesAndValues) {
   }
   EXPECT_EQ(colour_differ, 0) << first;
   EXPECT_EQ(data_differ, 0);
+}
+
+// The float targets (CPU methods, accuracy tools) and the narrow ones an EXR request reads
+// back (half colour, Z alone) encode to the same values, channel by channel: the encoder's
+// float-to-half conversion (Imath) is the one the half target rounds with.
+TEST(ImageOutput, FloatAndNarrowTargetsEncodeToTheSameExr) {
+  json request = tetrahedron(64, 48, "planes");
+  request["image"]["format"] = "exr";
+  const Scene scene = parse_scene(request);
+  const auto narrow = decode_exr(render_scene(device(), scene).bytes);
+  const Frame f = device().draw(plan_render(resolve_scene(scene), kOutColor | kOutDepth | kOutNormal | kOutEntry)).frame;
+  ASSERT_TRUE(f.color16.empty() && f.z.empty());
+  const auto wide = decode_exr(encode_exr(f, {}));
+  ASSERT_EQ(wide.size(), narrow.size());
+  for (const auto& [name, values] : narrow) {
+    ASSERT_EQ(wide.at(name).size(), values.size()) << name;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      ASSERT_TRUE(same_bits(wide.at(name)[i], values[i])) << name << " " << i;
+  }
+}
+
+// Read-back buffers come from the frame pool: a frame drawn into the buffers of a different,
+// larger frame encodes to the very bytes it has in fresh memory (nothing of the old frame
+// shows through), for PNG and for EXR (every target width: half colour, Z alone, floats).
+TEST(ImageOutput, ReusedReadBackBuffersGiveTheBytesOfFreshOnes) {
+  for (const char* format : {"exr", "png"}) {
+    json small = tetrahedron(40, 30, "planes"), large = tetrahedron(64, 48, "planes");
+    small["image"]["format"] = large["image"]["format"] = format;
+    large["camera"]["orbit"]["theta"] = 0.7;
+    large["image"]["background"] = {0.5, 0.2, 0.1, 1};
+    frame_pool().clear();
+    const std::vector<unsigned char> fresh = render_scene(device(), parse_scene(small)).bytes;
+    EXPECT_EQ(frame_pool().reuses(), 0) << format;
+    frame_pool().clear();
+    const std::vector<unsigned char> other = render_scene(device(), parse_scene(large)).bytes;
+    EXPECT_GT(frame_pool().kept_bytes(), 0u) << format;
+    const std::vector<unsigned char> reused = render_scene(device(), parse_scene(small)).bytes;
+    EXPECT_GT(frame_pool().reuses(), 0) << format;
+    EXPECT_TRUE(other != fresh) << format;
+    EXPECT_TRUE(reused == fresh) << format << ": the reused buffers show through";
+  }
 }
 
 TEST(ImageOutput, EveryExrCompressionDecodesToTheSameValues) {
