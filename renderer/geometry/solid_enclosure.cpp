@@ -60,6 +60,7 @@ glm::dvec3 ParamBox::centre() const { return {range[0].mid(), range[1].mid(), ra
 SolidEnclosure::SolidEnclosure(const Solid& solid) {
   for (const expr::NodePtr& f : solid.weights) {
     weight_slots_.push_back(tape_.add(f));
+    centre_slots_.push_back(centre_tape_.add(f));
     mean_value_ok_ = mean_value_ok_ && !uses_sign(*f);
   }
   for (const expr::NodePtr& f : solid.weights) polynomials_.push_back(expr::to_polynomial(f, atoms_));
@@ -90,13 +91,13 @@ void SolidEnclosure::evaluate(const ParamBox& box, Values& out) const {
   out.defined = tape_.eval_box(box.range, out.regs);
   const glm::dvec3 c = box.centre();
   const Interval at[3] = {Interval::point(c.x), Interval::point(c.y), Interval::point(c.z)};
-  out.defined = tape_.eval_box(at, out.centre_regs) && out.defined;
+  out.defined = centre_tape_.eval_box(at, out.centre_regs) && out.defined;
 }
 
 Interval SolidEnclosure::at_centre(const LinearForm& g, const Values& v) const {
   Interval sum = Interval::point(g.constant);
   for (std::size_t i = 0; i < weight_slots_.size(); ++i)
-    if (g.coeff[i].lo != 0.0 || g.coeff[i].hi != 0.0) sum = add(sum, mul(g.coeff[i], v.centre_regs[weight_slots_[i]]));
+    if (g.coeff[i].lo != 0.0 || g.coeff[i].hi != 0.0) sum = add(sum, mul(g.coeff[i], v.centre_regs[centre_slots_[i]]));
   return sum;
 }
 

@@ -81,8 +81,9 @@ class SolidEnclosure {
   }
 
  private:
-  expr::Tape tape_;
-  std::vector<int> weight_slots_;
+  expr::Tape tape_;            // weights and derivatives, over boxes
+  expr::Tape centre_tape_;     // weights only, at box centres
+  std::vector<int> weight_slots_, centre_slots_;
   std::vector<std::array<int, 3>> derivative_slots_;
   mutable expr::AtomTable atoms_;
   std::vector<std::optional<expr::Polynomial>> polynomials_;  // per weight
