@@ -22,44 +22,60 @@ int pair_index(int a, int b) {
   return -1;
 }
 
-std::array<double, 6> sample(const Solid& solid, const gl::StopToken& stop) {
+// An upper bound on the length of a vector whose coordinates lie in `c`.
+double length_bound(const expr::Interval (&c)[3]) {
+  double s = 0.0;
+  for (const expr::Interval& x : c) s += x.magnitude() * x.magnitude();
+  return std::sqrt(s) * (1.0 + 1e-15);  // the rounding of the sum and the root, upward
+}
+
+// Per face: the largest max(|M_xx|, |M_yy|) + |M_xy| over kBoxes x kBoxes boxes of the face, each
+// an interval enclosure of the weights' symbolic second derivatives (points taken about their
+// centroid: the second derivatives of weights that sum to 1 sum to 0), so the bound holds on
+// all of the face, not only at samples.
+std::array<double, 6> enclose(const Solid& solid, const gl::StopToken& stop) {
+  constexpr int kBoxes = 16;
   expr::Tape tape;
   std::vector<int> slots;  // weight i, pair p at 6 i + p
   for (const expr::NodePtr& f : solid.weights) {
     const expr::NodePtr d[3] = {expr::derivative(f, 0), expr::derivative(f, 1), expr::derivative(f, 2)};
     for (const auto& p : kPairs) slots.push_back(tape.add(expr::derivative(d[p[0]], p[1])));
   }
+  glm::dvec3 centroid(0.0);
+  for (const glm::dvec3& p : solid.points) centroid += p / double(solid.points.size());
+  std::vector<expr::Interval> regs;
   std::array<double, 6> out{};
   for (int face = 0; face < 6; ++face) {
-    const double c = face & 1;
-    const int ax = face < 2 ? 1 : 0, ay = face < 4 ? 2 : 1;
-    std::vector<double> u, v, w;
-    auto add = [&](double x, double y) {
-      const glm::dvec3 p = face < 2 ? glm::dvec3(c, x, y) : face < 4 ? glm::dvec3(x, c, y) : glm::dvec3(x, y, c);
-      u.push_back(p.x);
-      v.push_back(p.y);
-      w.push_back(p.z);
-    };
-    constexpr double g = 0.3819660112501051;
-    for (int i = 0; i <= kGrid; ++i)
-      for (int j = 0; j <= kGrid; ++j) add(double(i) / kGrid, double(j) / kGrid);
-    for (int i = 0; i < kGrid; ++i)
-      for (int j = 0; j < kGrid; ++j) add((i + g) / kGrid, (j + g) / kGrid);
-    std::vector<double> r;
-    tape.eval(u.data(), v.data(), w.data(), u.size(), slots, r, stop);
-    const std::size_t count = u.size();
-    const int xx = pair_index(ax, ax), xy = pair_index(ax, ay), yy = pair_index(ay, ay);
+    gl::throw_if_stopped(stop);
+    const int fixed = face / 2, ax = face < 2 ? 1 : 0, ay = face < 4 ? 2 : 1;
+    const int which[3] = {pair_index(ax, ax), pair_index(ax, ay), pair_index(ay, ay)};  // xx, xy, yy
     double k = 0.0;
-    for (std::size_t s = 0; s < count; ++s) {
-      glm::dvec3 m[3](glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0));  // M_xx, M_xy, M_yy
-      for (std::size_t i = 0; i < solid.weights.size(); ++i) {
-        const int which[3] = {xx, xy, yy};
-        for (int e = 0; e < 3; ++e) m[e] += solid.points[i] * r[(6 * i + which[e]) * count + s];
+    for (int i = 0; i < kBoxes; ++i)
+      for (int j = 0; j < kBoxes; ++j) {
+        expr::Interval box[3];
+        box[fixed] = expr::Interval::point(face & 1);
+        box[ax] = {double(i) / kBoxes, double(i + 1) / kBoxes};
+        box[ay] = {double(j) / kBoxes, double(j + 1) / kBoxes};
+        tape.eval_box(box, regs);
+        double n[3];
+        for (int e = 0; e < 3; ++e) {
+          expr::Interval m[3] = {expr::Interval::point(0.0), expr::Interval::point(0.0), expr::Interval::point(0.0)};
+          for (std::size_t w = 0; w < solid.weights.size(); ++w) {
+            const expr::Interval f = regs[static_cast<std::size_t>(slots[6 * w + which[e]])];
+            for (int c = 0; c < 3; ++c)
+              m[c] = expr::apply_interval(
+                  expr::Op::Add, m[c],
+                  expr::apply_interval(expr::Op::Mul,
+                                       expr::apply_interval(expr::Op::Sub, expr::Interval::point(solid.points[w][c]),
+                                                            expr::Interval::point(centroid[c])),
+                                       f));
+          }
+          n[e] = length_bound(m);
+        }
+        const double b = std::max(n[0], n[2]) + n[1];
+        k = std::max(k, std::isfinite(b) ? b : INFINITY);
       }
-      const double b = std::max(glm::length(m[0]), glm::length(m[2])) + glm::length(m[1]);
-      k = std::max(k, std::isfinite(b) ? b : INFINITY);
-    }
-    out[face] = kCurvatureSafety * k;
+    out[face] = k;
   }
   return out;
 }
@@ -69,7 +85,7 @@ std::array<double, 6> face_curvature_bounds(const Solid& solid, const gl::StopTo
   static detail::SolidMemo<std::array<double, 6>> memo;
   std::string key = detail::solid_key(solid);
   if (std::optional<std::array<double, 6>> found = memo.find(key)) return *found;
-  const std::array<double, 6> k = sample(solid, stop);
+  const std::array<double, 6> k = enclose(solid, stop);
   memo.put(std::move(key), k);
   return k;
 }

@@ -11,14 +11,12 @@ namespace tpps {
 
 /// Per face (0..5 = u=0, u=1, v=0, v=1, w=0, w=1): K ≥ sup |∂²M/∂d²| over the face and unit
 /// directions d of its free parameters (x, y), in world length per unit parameter squared.
-/// Sampled: max(|M_xx|, |M_yy|) + |M_xy| (symbolic second derivatives of the weights) on a
-/// 33 x 33 grid of the face and the 32 x 32 grid between it at the golden-ratio fraction,
-/// times kCurvatureSafety. A weight with kinks (abs, min, max, sign) bends where no sample
-/// sees it: the bound then holds only between the kinks. Memoized by the solid's content.
+/// Certified: max(|M_xx|, |M_yy|) + |M_xy| from interval enclosures (expr/interval.h) of the
+/// symbolic second derivatives of the weights over 16 x 16 boxes of the face — a bound on all
+/// of the face, not on samples. A weight with kinks (abs, min, max, sign) bends where its
+/// second derivative does not say: the bound then holds only between the kinks. Infinite where
+/// a second derivative is unbounded (a pole, sqrt at 0). Memoized by the solid's content.
 std::array<double, 6> face_curvature_bounds(const Solid& solid, const gl::StopToken& stop = {});
-
-/// The factor over the sampled maximum (what lies between the samples).
-inline constexpr double kCurvatureSafety = 2.0;
 
 /// The chord error of linear interpolation over a right triangle with legs 1/n in a face of
 /// curvature bound `k`: |M − L| ≤ ½·K·max Σ λᵢ|pᵢ − p|² = K / (4 n²).

@@ -91,12 +91,13 @@ TEST(RasterNewton, ChordBoundHoldsOnEveryTriangle) {
 
 TEST(RasterNewton, CylinderCurvatureBound) {
   // M = v (2 cos(πu/2), 2 sin(πu/2)) + w (0, 0, 3): on a face w = c, |M_uu| = 2 v (π/2)² ≤
-  // π²/2, |M_uv| = π, M_vv = 0, so K = 2 (π²/2 + π) (the safety factor 2); on u = c, M is
-  // linear in (v, w): K = 0.
+  // π²/2, |M_uv| = π, M_vv = 0, so sup K = π²/2 + π; the interval enclosure is a bound on it
+  // (at least that, and close: 16 x 16 boxes); on u = c, M is linear in (v, w): K = 0.
   const Solid solid = parse_scene(example("cylinder-sector")).solids[0];
   const std::array<double, 6> k = face_curvature_bounds(solid);
   const double pi = 3.14159265358979;
-  EXPECT_NEAR(k[4], kCurvatureSafety * (pi * pi / 2.0 + pi), 1e-9);
+  EXPECT_GE(k[4], pi * pi / 2.0 + pi);
+  EXPECT_LE(k[4], 1.1 * (pi * pi / 2.0 + pi));
   EXPECT_NEAR(k[5], k[4], 1e-12);
   EXPECT_NEAR(k[0], 0.0, 1e-12);
   EXPECT_NEAR(k[1], 0.0, 1e-12);
