@@ -88,10 +88,16 @@ std::optional<expr::Polynomial> SolidEnclosure::polynomial(const LinearForm& g) 
 
 void SolidEnclosure::evaluate(const ParamBox& box, Values& out) const {
   ++evaluations_;
-  out.defined = tape_.eval_box(box.range, out.regs);
+  out.with_derivatives = false;
+  out.defined = centre_tape_.eval_box(box.range, out.weight_regs);
   const glm::dvec3 c = box.centre();
   const Interval at[3] = {Interval::point(c.x), Interval::point(c.y), Interval::point(c.z)};
   out.defined = centre_tape_.eval_box(at, out.centre_regs) && out.defined;
+}
+
+void SolidEnclosure::add_derivatives(const ParamBox& box, Values& out) const {
+  out.with_derivatives = true;
+  out.defined = tape_.eval_box(box.range, out.regs) && out.defined;
 }
 
 Interval SolidEnclosure::at_centre(const LinearForm& g, const Values& v) const {
@@ -102,18 +108,23 @@ Interval SolidEnclosure::at_centre(const LinearForm& g, const Values& v) const {
 }
 
 Interval SolidEnclosure::derivative(const LinearForm& g, int var, const Values& v) const {
-  if (!v.defined || !mean_value_ok_) return Interval::entire();
+  if (!v.with_derivatives || !v.defined || !mean_value_ok_) return Interval::entire();
   Interval d = Interval::point(0.0);
   for (std::size_t i = 0; i < weight_slots_.size(); ++i)
     if (g.coeff[i].lo != 0.0 || g.coeff[i].hi != 0.0) d = add(d, mul(g.coeff[i], v.regs[derivative_slots_[i][var]]));
   return d;
 }
 
-Interval SolidEnclosure::enclose(const LinearForm& g, const ParamBox& box, const Values& v) const {
-  Interval natural = Interval::point(g.constant);
+Interval SolidEnclosure::natural(const LinearForm& g, const Values& v) const {
+  Interval sum = Interval::point(g.constant);
   for (std::size_t i = 0; i < weight_slots_.size(); ++i)
-    if (g.coeff[i].lo != 0.0 || g.coeff[i].hi != 0.0) natural = add(natural, mul(g.coeff[i], v.regs[weight_slots_[i]]));
-  if (!v.defined || !mean_value_ok_) return natural;
+    if (g.coeff[i].lo != 0.0 || g.coeff[i].hi != 0.0) sum = add(sum, mul(g.coeff[i], v.weight_regs[centre_slots_[i]]));
+  return sum;
+}
+
+Interval SolidEnclosure::enclose(const LinearForm& g, const ParamBox& box, const Values& v) const {
+  const Interval natural = this->natural(g, v);
+  if (!v.with_derivatives || !v.defined || !mean_value_ok_) return natural;
   const glm::dvec3 c = box.centre();
   Interval mean = at_centre(g, v);
   for (int k = 0; k < 3; ++k) {
@@ -146,12 +157,16 @@ Bounds enclosing_box(const SolidEnclosure& e, const std::array<LinearForm, 3>& m
     e.evaluate(box, v);
     ++evaluated;
     Interval r[3];
-    bool inside = true;
-    for (int k = 0; k < 3; ++k) {
-      r[k] = e.enclose(m[k], box, v);
-      inside = inside && (r[k].is_empty() || (r[k].lo >= at_least.lo[k] && r[k].hi <= at_least.hi[k]));
-    }
-    if (inside) continue;
+    auto inside = [&] {
+      for (int k = 0; k < 3; ++k)
+        if (!r[k].is_empty() && (r[k].lo < at_least.lo[k] || r[k].hi > at_least.hi[k])) return false;
+      return true;
+    };
+    for (int k = 0; k < 3; ++k) r[k] = e.natural(m[k], v);
+    if (inside()) continue;
+    e.add_derivatives(box, v);
+    for (int k = 0; k < 3; ++k) r[k] = e.enclose(m[k], box, v);
+    if (inside()) continue;
     const int axis = split_axis(e, m.data(), 3, box, v);
     if (axis >= 0 && evaluated + static_cast<int>(todo.size()) + 2 <= budget) {
       for (const ParamBox& half : split(box, axis)) todo.push_back(half);
@@ -177,9 +192,26 @@ BoundSearch max_at_most(const SolidEnclosure& e, const LinearForm& g, const Para
   // Evaluates `box` (shrunk by the monotonicity test): true when its centre proves g > limit
   // (out says where).
   auto push = [&](ParamBox box) {
-    for (bool shrunk = true; shrunk;) {
-      e.evaluate(box, v);
-      ++out.boxes;
+    e.evaluate(box, v);
+    ++out.boxes;
+    {
+      const Interval c = e.at_centre(g, v);
+      if (!c.is_empty() && c.lo > limit) {
+        out.verdict = BoundSearch::Verdict::Fails;
+        out.witness = box.centre();
+        out.value = c.lo;
+        return true;
+      }
+      const Interval r = e.natural(g, v);
+      if (r.is_empty() || r.hi <= limit) return false;  // settled without derivatives
+    }
+    bool first = true;
+    for (bool shrunk = true; shrunk; first = false) {
+      if (!first) {  // the box shrank: its weights again
+        e.evaluate(box, v);
+        ++out.boxes;
+      }
+      e.add_derivatives(box, v);
       shrunk = false;
       for (int k = 0; k < 3; ++k) {
         if (box.range[k].width() == 0.0) continue;

@@ -43,15 +43,21 @@ class SolidEnclosure {
  public:
   explicit SolidEnclosure(const Solid& solid);
 
-  /// Weights and derivatives over one box, and the weights at its centre.
+  /// The weights over one box and at its centre; the derivatives too once asked for (the
+  /// natural enclosure often settles a box without them, for a fraction of the cost).
   struct Values {
-    std::vector<expr::Interval> regs, centre_regs;
+    std::vector<expr::Interval> weight_regs, centre_regs, regs;
+    bool with_derivatives = false;
     bool defined = false;  // every operation defined on the whole box (mean-value form sound)
   };
   void evaluate(const ParamBox& box, Values& out) const;
+  /// Adds the derivatives over the same box to `out` (after evaluate).
+  void add_derivatives(const ParamBox& box, Values& out) const;
+  /// The natural interval extension of g over the box (no derivatives needed).
+  expr::Interval natural(const LinearForm& g, const Values& v) const;
 
-  /// An enclosure of `g` over the box whose values are `v`: the natural interval extension
-  /// intersected with the mean-value form g(c) + Σ_k ∂g/∂k(box)·(box_k − c_k) (exact for
+  /// An enclosure of `g` over the box whose values are `v`: the natural interval extension,
+  /// once derivatives are in `v` intersected with the mean-value form g(c) + Σ_k ∂g/∂k(box)·(box_k − c_k) (exact for
   /// affine weights; second order in the box width), the latter only where it is sound.
   expr::Interval enclose(const LinearForm& g, const ParamBox& box, const Values& v) const;
   /// An enclosure of g at the box's centre (a point value, rounding included).
