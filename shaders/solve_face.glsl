@@ -25,7 +25,15 @@ bool newton_face_steps(int solid, int face, vec3 P, vec3 D, vec3 seed, bool leav
     face_columns(dM, face, a, b);
     mat3 J = mat3(a, b, -D);
     float det = determinant(J);
-    if (!(abs(det) > 1e-12 * length(a) * length(b) * length(D))) return false;  // singular face
+    if (!(abs(det) > 1e-12 * length(a) * length(b) * length(D))) {  // singular face
+      // Where the face collapses (a tetrahedron's apex, a pole) the Jacobian is singular at
+      // the root itself; a bilinear face reaches it in one step. Reached, it is a root.
+      if (i == 0 || !(length(F) <= residual_tol)) return false;
+      root = s;
+      normal = cross(a, b);
+      inward = dM[face / 2] * inward_sign;
+      return true;
+    }
     vec3 step = inverse(J) * F;
     if (i > 0 && length(F) <= residual_tol) {  // converged on the residual: polish once
       root = s - step;
@@ -83,10 +91,16 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
   return decided ? (along > 0.0 ? 1 : -1) : 0;
 }
 
-// Whether a converged root of `face` counts: inside the watertight band (then clamped to
+// Whether a converged root of `face` counts: on the ray and inside the watertight band (then clamped to
 // [0, 1]), or where the face collapses, a root whose clamped parameters give the same point.
 bool accept_root(int solid, int face, vec3 P, vec3 D, inout vec3 root) {
   if (in_band(root)) {
+    // A converged step is not a root when the ray lies in the face's plane: the system is
+    // singular up to rounding and the iterate stalls anywhere. The point must be on the ray.
+    mat3 dM;
+    vec3 X = P + root.z * D;
+    vec3 r = solid_eval(solid, face_uvw(face, root.xy), dM) - X;
+    if (!(length(r) <= 1e-5 * (length(X) + length(dM[0]) + length(dM[1]) + length(dM[2])))) return false;
     root = clamp(root, 0.0, 1.0);
     return true;
   }
