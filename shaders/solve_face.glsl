@@ -5,18 +5,27 @@ const float kBand = 1e-5;      // accept face parameters in [-kBand, 1 + kBand] 
 const float kBandT = 1e-6;     // and t in [-kBandT, 1 + kBandT]
 const float kStepTol = 4e-7;   // converged when the step is below this (parameters ~ 1)
 
+// The derivative of M along the fixed parameter of `face`, signed to point into the solid;
+// zero where a column of dM (nearly) vanishes — the parametrization collapses there (a
+// tetrahedron's apex, its edge v = 0, a pole) and the sign of the orientation flips across it,
+// so within float32 of the collapse it does not tell on which side the solid lies.
+vec3 inward_direction(mat3 dM, int face) {
+  vec3 len = vec3(length(dM[0]), length(dM[1]), length(dM[2]));
+  if (min(min(len.x, len.y), len.z) < 1e-4 * max(max(len.x, len.y), len.z)) return vec3(0.0);
+  return dM[face / 2] * ((face & 1) == 0 ? 1.0 : -1.0);
+}
+
 // Newton on F(x, y, t) = M(face; x, y) - (P + t D) from `seed`, at most `max_iterations`
 // steps; true with the root in `root` when it converged (it may lie outside [0, 1]). There,
-// `normal` = dM/dx × dM/dy and `inward` = the derivative along the fixed parameter, signed to
-// point into the solid. `leave_early`: give up once the iterate is far outside the face (a
-// planar face's one root, or a polish from a seed that should be close: raster-newton).
+// `normal` = dM/dx × dM/dy and `inward` = inward_direction (zero at a collapse).
+// `leave_early`: give up once the iterate is far outside the face (a planar face's one root,
+// or a polish from a seed that should be close: raster-newton).
 bool newton_face_steps(int solid, int face, vec3 P, vec3 D, vec3 seed, bool leave_early, int max_iterations,
                        out vec3 root, out vec3 normal, out vec3 inward, inout int iterations) {
   vec3 s = seed;
   root = s;
   normal = vec3(0.0);
   inward = vec3(0.0);
-  float inward_sign = (face & 1) == 0 ? 1.0 : -1.0;
   float residual_tol = 2e-7 * (length(P) + length(P + D));
   for (int i = 0; i < max_iterations; ++i) {
     mat3 dM;
@@ -31,14 +40,14 @@ bool newton_face_steps(int solid, int face, vec3 P, vec3 D, vec3 seed, bool leav
       if (i == 0 || !(length(F) <= residual_tol)) return false;
       root = s;
       normal = cross(a, b);
-      inward = dM[face / 2] * inward_sign;
+      inward = inward_direction(dM, face);
       return true;
     }
     vec3 step = inverse(J) * F;
     if (i > 0 && length(F) <= residual_tol) {  // converged on the residual: polish once
       root = s - step;
       normal = cross(a, b);
-      inward = dM[face / 2] * inward_sign;
+      inward = inward_direction(dM, face);
       iterations += 1;
       return true;
     }
@@ -46,9 +55,13 @@ bool newton_face_steps(int solid, int face, vec3 P, vec3 D, vec3 seed, bool leav
     iterations += 1;
     if (any(isnan(s)) || any(isinf(s))) return false;
     if (length(step) < kStepTol) {  // converged on the step
+      // Near a root |F| = |J step| <= (|a| + |b| + |D|) |step|. A short step from a large
+      // residual is a stall, no root: the ray lies in the face's plane, where the system is
+      // singular up to rounding.
+      if (!(length(F) <= residual_tol + 2.0 * kStepTol * (length(a) + length(b) + length(D)))) return false;
       root = s;
       normal = cross(a, b);
-      inward = dM[face / 2] * inward_sign;
+      inward = inward_direction(dM, face);
       return true;
     }
     // A planar face has one root: once the iterate settles far outside the face, stop.
@@ -91,16 +104,10 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
   return decided ? (along > 0.0 ? 1 : -1) : 0;
 }
 
-// Whether a converged root of `face` counts: on the ray and inside the watertight band (then clamped to
+// Whether a converged root of `face` counts: inside the watertight band (then clamped to
 // [0, 1]), or where the face collapses, a root whose clamped parameters give the same point.
 bool accept_root(int solid, int face, vec3 P, vec3 D, inout vec3 root) {
   if (in_band(root)) {
-    // A converged step is not a root when the ray lies in the face's plane: the system is
-    // singular up to rounding and the iterate stalls anywhere. The point must be on the ray.
-    mat3 dM;
-    vec3 X = P + root.z * D;
-    vec3 r = solid_eval(solid, face_uvw(face, root.xy), dM) - X;
-    if (!(length(r) <= 1e-5 * (length(X) + length(dM[0]) + length(dM[1]) + length(dM[2])))) return false;
     root = clamp(root, 0.0, 1.0);
     return true;
   }

@@ -9,6 +9,10 @@ bool invert_point(int solid, vec3 X, inout vec3 p, inout int iterations) {
   for (int i = 0; i < 16; ++i) {
     mat3 dM;
     vec3 r = solid_eval(solid, p, dM) - X;
+    // Converged on the residual, at float32 rounding: near a collapsed face (a tetrahedron's
+    // edge or apex, a pole) a parameter moves M little, so rounding alone makes steps of 1e-5
+    // in it and the step never settles, though M(p) = X holds.
+    if (i > 0 && length(r) <= 1e-6 * (length(X) + length(dM[0]) + length(dM[1]) + length(dM[2]))) return true;
     float det = determinant(dM);
     if (!(abs(det) > 0.0)) return false;
     vec3 step = inverse(dM) * r;
