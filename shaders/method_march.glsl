@@ -51,8 +51,11 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // watertight band accepts just beyond a face's edge, near a vertex — or its partner was
   // missed (Newton does not converge where a face collapses, at a pole): the class of the
   // segment just beyond it decides, and bisection on the inside test finds the missed partner.
+  // A ray grazing a vertex crosses several face planes there within a few ulps, so spurious
+  // ones come in clusters: they are dropped one by one until the end crossing is matched.
   float eps = 1e-4 * (span.y - span.x);
-  if (nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0 && span.y < 1.0) {
+  for (int guard = 0; guard < kMaxRoots && nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0 && span.y < 1.0;
+       ++guard) {
     int last = nroots - 1;
     vec3 q = ruvw[last];
     if (rt[last] + eps < span.y && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
@@ -66,7 +69,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       --nroots;
     }
   }
-  if (nroots > 0 && rdir[0] < 0 && span.x > 0.0) {
+  for (int guard = 0; guard < kMaxRoots && nroots > 0 && rdir[0] < 0 && span.x > 0.0; ++guard) {
     vec3 q = ruvw[0];
     bool partner = nroots < kMaxRoots && rt[0] - eps > span.x && inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
     float t_entry = partner ? bisect_boundary(solid, P, D, rt[0] - eps, span.x, q, h.iterations) : 0.0;

@@ -4,10 +4,11 @@
 
 const float kInsideBand = 1e-6;  // parameters within [-band, 1 + band] count as inside
 
-// Solves M(p) = X starting at `p`; true when it converged (p then holds the root).
-bool invert_point(int solid, vec3 X, inout vec3 p, inout int iterations) {
+// Solves M(p) = X starting at `p`; true when it converged (p then holds the root and dM
+// the derivatives there, or one step before).
+bool invert_point(int solid, vec3 X, inout vec3 p, out mat3 dM, inout int iterations) {
+  bool boxed = false;
   for (int i = 0; i < 16; ++i) {
-    mat3 dM;
     vec3 r = solid_eval(solid, p, dM) - X;
     // Converged on the residual, at float32 rounding: near a collapsed face (a tetrahedron's
     // edge or apex, a pole) a parameter moves M little, so rounding alone makes steps of 1e-5
@@ -18,7 +19,18 @@ bool invert_point(int solid, vec3 X, inout vec3 p, inout int iterations) {
     vec3 step = inverse(dM) * r;
     p -= step;
     iterations += 1;
-    if (any(isnan(p)) || any(greaterThan(abs(p), vec3(8.0)))) return false;
+    if (any(isnan(p))) return false;
+    // Near a collapsed face (det -> 0) a step overshoots far out of the cube. The iterate is
+    // kept in the cube grown by 1/2 (a trust region); a root beyond it is outside the solid
+    // anyway, so a second step in a row that leaves it ends the search.
+    vec3 kept = clamp(p, vec3(-0.5), vec3(1.5));
+    if (kept != p) {
+      if (boxed) return false;
+      boxed = true;
+      p = kept;
+      continue;
+    }
+    boxed = false;
     if (length(step) < 1e-6) {  // a stalled step is not a root: check the residual too
       mat3 unused;
       return length(solid_eval(solid, p, unused) - X) <= 1e-5 * (length(X) + length(dM[0]) + length(dM[1]) + length(dM[2]));
@@ -30,14 +42,21 @@ bool invert_point(int solid, vec3 X, inout vec3 p, inout int iterations) {
 // Inside test of P + t D; `p` is the warm start and receives the parameters.
 bool inside_at(int solid, vec3 P, vec3 D, float t, inout vec3 p, inout int iterations) {
   vec3 q = p;
-  bool ok = invert_point(solid, P + t * D, q, iterations);
+  mat3 dM;
+  bool ok = invert_point(solid, P + t * D, q, dM, iterations);
   if (!ok) {  // a cold start from the centre before calling it outside
     q = vec3(0.5);
-    ok = invert_point(solid, P + t * D, q, iterations);
+    ok = invert_point(solid, P + t * D, q, dM, iterations);
   }
   if (!ok) return false;
   p = q;
-  return all(greaterThanEqual(q, vec3(-kInsideBand))) && all(lessThanEqual(q, vec3(1.0 + kInsideBand)));
+  if (all(greaterThanEqual(q, vec3(-kInsideBand))) && all(lessThanEqual(q, vec3(1.0 + kInsideBand)))) return true;
+  // Near a collapsed face a parameter that hardly moves M is known only to rounding / |dM_i|:
+  // a point on the boundary there (a segment in a face plane near the apex) comes out a little
+  // outside in it. The band is measured in space: how far clamping the parameters moves M.
+  vec3 excess = max(-q, q - 1.0);
+  vec3 len = vec3(length(dM[0]), length(dM[1]), length(dM[2]));
+  return dot(max(excess, 0.0), len) <= kInsideBand * (len.x + len.y + len.z);
 }
 
 // The boundary between P + t_inside D (inside) and P + t_outside D (outside), by bisection
