@@ -69,9 +69,13 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       --nroots;
     }
   }
-  for (int guard = 0; guard < kMaxRoots && nroots > 0 && rdir[0] < 0 && span.x > 0.0; ++guard) {
+  // Where the segment starts inside the bounds, an exit first is genuine when the segment
+  // starts inside the solid, and spurious (a vertex touched in a face's plane) when not.
+  for (int guard = 0; guard < kMaxRoots && nroots > 0 && rdir[0] < 0; ++guard) {
     vec3 q = ruvw[0];
-    bool partner = nroots < kMaxRoots && rt[0] - eps > span.x && inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
+    if (span.x <= 0.0 && inside_at(solid, P, D, 0.5 * (span.x + rt[0]), q, h.iterations)) break;
+    bool partner = span.x > 0.0 && nroots < kMaxRoots && rt[0] - eps > span.x &&
+                   inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
     float t_entry = partner ? bisect_boundary(solid, P, D, rt[0] - eps, span.x, q, h.iterations) : 0.0;
     if (partner) {  // make room at the front for the missed entry
       for (int j = nroots; j > 0; --j) {

@@ -18,6 +18,9 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
     for (int k = 0; k < nseeds; ++k) {
       vec3 r, n, inward;
       if (!face_root(solid, face, k, P, D, span, curved, r, n, inward, h.iterations)) continue;
+      // A root on a face whose plane holds the ray is a point of the chord, not a crossing:
+      // the crossings are on the neighbouring faces (or the segment ends on the face).
+      if (length(n) > 0.0 && abs(dot(n, D)) <= 1e-6 * length(n) * length(D)) continue;
       if (dot(n, D) > 0.0) n = -n;  // against the ray at the entry
       h.hit = true;
       if (r.z < h.t_in) {
