@@ -54,11 +54,13 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // A ray grazing a vertex crosses several face planes there within a few ulps, so spurious
   // ones come in clusters: they are dropped one by one until the end crossing is matched.
   float eps = 1e-4 * (span.y - span.x);
-  for (int guard = 0; guard < kMaxRoots && nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0 && span.y < 1.0;
-       ++guard) {
+  // Where the segment ends inside the bounds, an entry last is genuine when the segment ends
+  // inside the solid, and spurious (a vertex touched in a face's plane) when not.
+  for (int guard = 0; guard < kMaxRoots && nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0; ++guard) {
     int last = nroots - 1;
     vec3 q = ruvw[last];
-    if (rt[last] + eps < span.y && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
+    if (span.y >= 1.0 && inside_at(solid, P, D, 0.5 * (rt[last] + span.y), q, h.iterations)) break;
+    if (span.y < 1.0 && rt[last] + eps < span.y && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
       rt[nroots] = bisect_boundary(solid, P, D, rt[last] + eps, span.y, q, h.iterations);
       vec3 n;
       rface[nroots] = march_face(solid, q, D, false, n);
