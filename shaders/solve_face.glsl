@@ -10,8 +10,8 @@ const float kStepTol = 4e-7;   // converged when the step is below this (paramet
 // tetrahedron's apex, its edge v = 0, a pole) and the sign of the orientation flips across it,
 // so within float32 of the collapse it does not tell on which side the solid lies.
 vec3 inward_direction(mat3 dM, int face) {
-  vec3 len = vec3(length(dM[0]), length(dM[1]), length(dM[2]));
-  if (min(min(len.x, len.y), len.z) < 1e-4 * max(max(len.x, len.y), len.z)) return vec3(0.0);
+  vec3 len2 = vec3(dot(dM[0], dM[0]), dot(dM[1], dM[1]), dot(dM[2], dM[2]));  // squared: 1e-4 in length
+  if (min(min(len2.x, len2.y), len2.z) < 1e-8 * max(max(len2.x, len2.y), len2.z)) return vec3(0.0);
   return dM[face / 2] * ((face & 1) == 0 ? 1.0 : -1.0);
 }
 

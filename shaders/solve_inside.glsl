@@ -8,12 +8,14 @@ const float kInsideBand = 1e-6;  // parameters within [-band, 1 + band] count as
 // the derivatives there, or one step before).
 bool invert_point(int solid, vec3 X, inout vec3 p, out mat3 dM, inout int iterations) {
   bool boxed = false;
+  float xx = dot(X, X);
   for (int i = 0; i < 16; ++i) {
     vec3 r = solid_eval(solid, p, dM) - X;
-    // Converged on the residual, at float32 rounding: near a collapsed face (a tetrahedron's
-    // edge or apex, a pole) a parameter moves M little, so rounding alone makes steps of 1e-5
-    // in it and the step never settles, though M(p) = X holds.
-    if (i > 0 && length(r) <= 1e-6 * (length(X) + length(dM[0]) + length(dM[1]) + length(dM[2]))) return true;
+    // Converged on the residual, at float32 rounding (|r| below ~1e-6 (|X| + |dM|), squared
+    // norms: no square roots in the loop): near a collapsed face (a tetrahedron's edge or apex,
+    // a pole) a parameter moves M little, so rounding alone makes steps of 1e-5 in it and the
+    // step never settles, though M(p) = X holds.
+    if (i > 0 && dot(r, r) <= 4e-12 * (xx + dot(dM[0], dM[0]) + dot(dM[1], dM[1]) + dot(dM[2], dM[2]))) return true;
     float det = determinant(dM);
     if (!(abs(det) > 0.0)) return false;
     vec3 step = inverse(dM) * r;
