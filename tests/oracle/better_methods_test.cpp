@@ -1,5 +1,5 @@
 // Issue 5's bar, under issue 15's strict yardstick: newton, planes and march make no wrong
-// result on the stability suite beyond the recorded known failures, nothing is NaN, and generic rays agree with the oracle to 1e-5
+// result on the stability suite (seeds 1 and 5), nothing is NaN, and generic rays agree with the oracle to 1e-5
 // in t.
 #include <fstream>
 #include <map>
@@ -22,31 +22,16 @@ namespace {
 using testing::device;
 
 TEST(BetterMethods, StabilitySuiteAgainstTheOracle) {
-  // Under the strict yardstick (renderer/accuracy/compare.h) newton, planes and march are not
-  // yet at zero on every family: segments whose chord ends at a vertex where the face
-  // parametrizations collapse (newton misses that root, march's inside test fails near it),
-  // segments lying in a face plane, and grazing rays 1e-7 off an edge (march). These counts
-  // are what the methods make today (llvmpipe): a regression guard — they may only go down
-  // (issue 15). Every other (family, method) must stay at zero. Seed 5 holds a grazing ray
-  // near a vertex on which march once took a band-accepted root beyond a face's edge; seed 1
-  // a sliver chord whose two roots march once merged as one.
-  const std::map<std::tuple<std::uint64_t, std::string, Method>, long> known = {
-      {{1, "degenerate-faces", Method::March}, 77},
-      {{1, "degenerate-faces", Method::Newton}, 1},
-      {{1, "edge", Method::March}, 5},
-      {{1, "face-plane", Method::March}, 48},
-      {{1, "face-plane", Method::Newton}, 4},
-      {{1, "graze-1e-7", Method::March}, 23},
-      {{1, "vertex", Method::March}, 11},
-      {{1, "vertex", Method::Newton}, 1},
-      {{5, "degenerate-faces", Method::March}, 64},
-      {{5, "degenerate-faces", Method::Newton}, 1},
-      {{5, "edge", Method::March}, 8},
-      {{5, "face-plane", Method::March}, 72},
-      {{5, "face-plane", Method::Newton}, 4},
-      {{5, "graze-1e-3", Method::March}, 1},
-      {{5, "graze-1e-7", Method::March}, 21},
-      {{5, "vertex", Method::March}, 5}};
+  // Under the strict yardstick (renderer/accuracy/compare.h) newton, planes and march make no
+  // wrong result on any family, seeds 1 and 5 (issue 15). What once failed: roots at the
+  // tetrahedron's apex and on its collapsed edge (singular face Jacobian; crossing directions
+  // whose sign flips across the collapse; an inside test that stalled or overshot there),
+  // segments lying in a face plane (a stalled Newton step taken for a root; boundary points
+  // called outside near the apex; a vertex touched in the plane at a segment's end), clusters
+  // of band-accepted crossings at a vertex grazed 1e-7 off. Seed 5 also holds a grazing ray on
+  // which march once took a band-accepted root beyond a face's edge; seed 1 a sliver chord whose
+  // two roots march once merged as one. The map stays for counts that may only go down.
+  const std::map<std::tuple<std::uint64_t, std::string, Method>, long> known = {};
   for (std::uint64_t seed : {1u, 5u}) {
     const auto rows = run_stability(device(), stability_families(seed), {Method::Newton, Method::Planes, Method::March});
     ASSERT_EQ(rows.size(), 36u);
