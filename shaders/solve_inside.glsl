@@ -55,10 +55,13 @@ bool inside_at(int solid, vec3 P, vec3 D, float t, inout vec3 p, inout int itera
   if (all(greaterThanEqual(q, vec3(-kInsideBand))) && all(lessThanEqual(q, vec3(1.0 + kInsideBand)))) return true;
   // Near a collapsed face a parameter that hardly moves M is known only to rounding / |dM_i|:
   // a point on the boundary there (a segment in a face plane near the apex) comes out a little
-  // outside in it. The band is measured in space: how far clamping the parameters moves M.
+  // outside in it. For a column of dM shorter than 0.3 of the longest the band is measured in
+  // space (how far clamping that parameter moves M); the others keep the parameter band, which
+  // a ray grazing a face just outside must not enter.
   vec3 excess = max(-q, q - 1.0);
   vec3 len = vec3(length(dM[0]), length(dM[1]), length(dM[2]));
-  return dot(max(excess, 0.0), len) <= kInsideBand * (len.x + len.y + len.z);
+  float longest = max(max(len.x, len.y), len.z);
+  return all(lessThanEqual(excess * len, kInsideBand * max(len, vec3(0.3 * longest))));
 }
 
 // The boundary between P + t_inside D (inside) and P + t_outside D (outside), by bisection
