@@ -51,11 +51,16 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // watertight band accepts just beyond a face's edge, near a vertex — or its partner was
   // missed (Newton does not converge where a face collapses, at a pole): the class of the
   // segment just beyond it decides, and bisection on the inside test finds the missed partner.
+  // A ray grazing a vertex crosses several face planes there within a few ulps, so spurious
+  // ones come in clusters: they are dropped one by one until the end crossing is matched.
   float eps = 1e-4 * (span.y - span.x);
-  if (nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0 && span.y < 1.0) {
+  // Where the segment ends inside the bounds, an entry last is genuine when the segment ends
+  // inside the solid, and spurious (a vertex touched in a face's plane) when not.
+  for (int guard = 0; guard < kMaxRoots && nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0; ++guard) {
     int last = nroots - 1;
     vec3 q = ruvw[last];
-    if (rt[last] + eps < span.y && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
+    if (span.y >= 1.0 && inside_at(solid, P, D, 0.5 * (rt[last] + span.y), q, h.iterations)) break;
+    if (span.y < 1.0 && rt[last] + eps < span.y && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
       rt[nroots] = bisect_boundary(solid, P, D, rt[last] + eps, span.y, q, h.iterations);
       vec3 n;
       rface[nroots] = march_face(solid, q, D, false, n);
@@ -66,9 +71,13 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       --nroots;
     }
   }
-  if (nroots > 0 && rdir[0] < 0 && span.x > 0.0) {
+  // Where the segment starts inside the bounds, an exit first is genuine when the segment
+  // starts inside the solid, and spurious (a vertex touched in a face's plane) when not.
+  for (int guard = 0; guard < kMaxRoots && nroots > 0 && rdir[0] < 0; ++guard) {
     vec3 q = ruvw[0];
-    bool partner = nroots < kMaxRoots && rt[0] - eps > span.x && inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
+    if (span.x <= 0.0 && inside_at(solid, P, D, 0.5 * (span.x + rt[0]), q, h.iterations)) break;
+    bool partner = span.x > 0.0 && nroots < kMaxRoots && rt[0] - eps > span.x &&
+                   inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
     float t_entry = partner ? bisect_boundary(solid, P, D, rt[0] - eps, span.x, q, h.iterations) : 0.0;
     if (partner) {  // make room at the front for the missed entry
       for (int j = nroots; j > 0; --j) {
