@@ -191,17 +191,20 @@ BoundSearch max_at_most(const SolidEnclosure& e, const LinearForm& g, const Para
   SolidEnclosure::Values v;
   // Evaluates `box` (shrunk by the monotonicity test): true when its centre proves g > limit
   // (out says where).
+  // True when the centre of `box` (weights in v) proves g > limit; records the witness.
+  auto centre_fails = [&](const ParamBox& box) {
+    const Interval c = e.at_centre(g, v);
+    if (c.is_empty() || c.lo <= limit) return false;
+    out.verdict = BoundSearch::Verdict::Fails;
+    out.witness = box.centre();
+    out.value = c.lo;
+    return true;
+  };
   auto push = [&](ParamBox box) {
     e.evaluate(box, v);
     ++out.boxes;
     {
-      const Interval c = e.at_centre(g, v);
-      if (!c.is_empty() && c.lo > limit) {
-        out.verdict = BoundSearch::Verdict::Fails;
-        out.witness = box.centre();
-        out.value = c.lo;
-        return true;
-      }
+      if (centre_fails(box)) return true;
       const Interval r = e.natural(g, v);
       if (r.is_empty() || r.hi <= limit) return false;  // settled without derivatives
     }
@@ -220,13 +223,7 @@ BoundSearch max_at_most(const SolidEnclosure& e, const LinearForm& g, const Para
         else if (d.hi <= 0.0) box.range[k] = Interval::point(box.range[k].lo), shrunk = true;
       }
     }
-    const Interval c = e.at_centre(g, v);
-    if (!c.is_empty() && c.lo > limit) {
-      out.verdict = BoundSearch::Verdict::Fails;
-      out.witness = box.centre();
-      out.value = c.lo;
-      return true;
-    }
+    if (centre_fails(box)) return true;
     const Interval r = e.enclose(g, box, v);
     if (!r.is_empty() && r.hi > limit) heap.push({r.hi, box, split_axis(e, &g, 1, box, v)});
     return false;
