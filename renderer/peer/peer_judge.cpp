@@ -71,7 +71,9 @@ PeerComparison judge(const EmbreePeer& peer, const PeerAnswer& base, const Segme
   // A parity defect (a lone crossing within float32 reach of a vertex or edge): the peer
   // cannot decide this segment, so only the perturbed answers count.
   const bool undecided = base.defects > 0;
-  const bool agrees_base = same(c.peer, c.method, tau_t);
+  // The touch threshold is a cut through a continuum: compare the chords with touches kept too.
+  const bool agrees_base =
+      same(c.peer, c.method, tau_t) || same(summarize(base, s, 0.0), summarize(hit, s, 0.0), tau_t);
   if (!undecided && agrees_base) return c;
   c.hole = c.peer.hit && !c.method.hit;
   c.spurious = !c.peer.hit && c.method.hit;

@@ -137,6 +137,36 @@ TEST(PeerJudge, ATouchEqualsAMissAndAStartInsideIsTIn0) {
   EXPECT_TRUE(c0.hole);
 }
 
+TEST(PeerJudge, AChordOnEitherSideOfTheTouchThresholdIsTheSameAnswer) {
+  // A segment through a parallelepiped with the peer's chord L; τ set to 1.02 L, so the peer's
+  // chord is a touch (a miss). A method chord widened by 0.02 L at each end is 1.06 L ≥ τ, a
+  // hit, with both ends within τ of the peer's: the same answer. A plain miss where τ is
+  // 0.98 L (the peer's chord counts) stays a hole.
+  std::mt19937_64 rng(11);
+  const PeerScene ps = random_peer_scene("parallelepiped", rng, 1, 1);
+  const EmbreePeer peer(ps.scene.solids[0]);
+  const glm::dvec3 lo = peer.mesh().lo, hi = peer.mesh().hi, c = 0.5 * (lo + hi);
+  const Segment s{c - 2.0 * (hi - lo), c + 2.0 * (hi - lo)};
+  const PeerAnswer base = peer.trace(s);
+  const Summary whole = summarize(base, s, 0.0);
+  ASSERT_TRUE(whole.hit);
+  const double len = glm::length(s.q - s.p), chord = (whole.t_out - whole.t_in) * len;
+  const double tau_per_ulp = depth_tolerance(peer, s, Method::Newton, {1.0, 8.0});
+  SegmentHit wider;
+  wider.hit = true;
+  wider.t_in = whole.t_in - 0.02 * chord / len, wider.t_out = whole.t_out + 0.02 * chord / len;
+  const JudgeTolerance just_over{1.02 * chord / tau_per_ulp, 8.0};
+  ASSERT_FALSE(summarize(base, s, depth_tolerance(peer, s, Method::Newton, just_over)).hit);  // the peer: a touch
+  EXPECT_EQ(judge(peer, base, wider, s, Method::Newton, just_over).verdict, PeerVerdict::Agree);
+  const JudgeTolerance just_under{0.98 * chord / tau_per_ulp, 8.0};
+  const PeerComparison hole = judge(peer, base, SegmentHit{}, s, Method::Newton, just_under);
+  EXPECT_EQ(hole.verdict, PeerVerdict::Wrong);
+  EXPECT_TRUE(hole.hole);
+  SegmentHit shifted = wider;  // ends 1.5 τ off: wrong though both chords straddle the threshold
+  shifted.t_in += 1.5 * 1.02 * chord / len, shifted.t_out += 1.5 * 1.02 * chord / len;
+  EXPECT_EQ(judge(peer, base, shifted, s, Method::Newton, just_over).verdict, PeerVerdict::Wrong);
+}
+
 }  // namespace
 }  // namespace tpps::peer
 
