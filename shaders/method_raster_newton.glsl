@@ -11,6 +11,7 @@ in vec3 v_world;
 in vec2 v_xy;
 flat in int v_solid;
 flat in int v_face;
+flat in int v_collapsed;  // raster_newton.vert.glsl: 1 where the face collapses (a failed polish searches)
 
 const int kPolishIterations = 16;  // a seed within the chord error converges in a few steps
 const float kGrazing = 0.25;        // |cos| of ray and normal below which the face may hold a second root near
@@ -24,15 +25,32 @@ void main() {
   int iterations = 0;
   vec3 seed = vec3(v_xy, dot(v_world - P, D) / dot(D, D));
   vec3 root, n, inward;
-  if (!newton_face_steps(v_solid, v_face, P, D, seed, true, min(u_max_iterations, kPolishIterations), root, n, inward,
-                         iterations) ||
-      !accept_root(v_solid, v_face, P, D, root))
-    discard;
+  vec2 span;
+  bool found = newton_face_steps(v_solid, v_face, P, D, seed, true, min(u_max_iterations, kPolishIterations), root, n,
+                                 inward, iterations) &&
+               accept_root(v_solid, v_face, P, D, root);
+  // A failed polish over a triangle where the face collapses (a pole, an apex: the Jacobian
+  // near the seed is nearly singular and Newton leaves the face): newton's search on this face
+  // (its five seeds over the bounds span) decides, as for newton itself.
+  if (!found && v_collapsed != 0 && solid_span(v_solid, P, Q, span)) {
+    for (int k = 0; k < 5; ++k) {
+      vec3 r2, n2, inward2;
+      if (!newton_face_steps(v_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
+                             r2, n2, inward2, iterations) ||
+          !accept_root(v_solid, v_face, P, D, r2))
+        continue;
+      if (!found || (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z)) {
+        root = r2;
+        n = n2;
+        found = true;
+      }
+    }
+  }
+  if (!found) discard;
   // Near a silhouette of the face the ray meets it twice, and both crossings may lie over one
   // chord triangle, whose plane seeds only one of them: a grazing root sends the fragment to
   // newton's search on this face (its five seeds over the bounds span, each capped like the
   // polish), and the pass keeps the nearest or the farthest root found.
-  vec2 span;
   if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(v_solid, P, Q, span)) {
     for (int k = 0; k < 5; ++k) {
       vec3 r2, n2, inward2;

@@ -27,6 +27,7 @@ out vec3 v_world;  // a point of the chord triangle's plane, interpolated: gives
 out vec2 v_xy;     // the face parameters (x, y) there (extrapolated): the seed's (x, y)
 flat out int v_solid;
 flat out int v_face;
+flat out int v_collapsed;  // 1: the face collapses at this quad (quad_collapses): a failed polish runs newton's search
 
 const int kVerticesPerQuad = 42;
 // The corners of the quad's two triangles, in order (edge e runs from corner e to e + 1).
@@ -74,6 +75,22 @@ bool plane_point(vec2 s, vec3 A, vec3 B, vec3 C, out vec3 X, out vec2 bc) {
   return all(lessThan(abs(bc), vec2(3.0)));
 }
 
+// Quad q of a face has an edge far shorter than its longest while the quad itself keeps an
+// area: the face's parametrization collapses there (a pole, an apex), where Newton's polish
+// from a seed near the collapse may leave the face. A face collapsed as a whole (an edge of
+// the solid, e.g. a cylinder's axis) has no area and no root: its fragments need no search.
+int quad_collapses(int solid, int face, ivec2 q, float h) {
+  vec3 p00 = solid_point(solid, face_uvw(face, vec2(q) * h));
+  vec3 p10 = solid_point(solid, face_uvw(face, vec2(q + ivec2(1, 0)) * h));
+  vec3 p11 = solid_point(solid, face_uvw(face, vec2(q + ivec2(1, 1)) * h));
+  vec3 p01 = solid_point(solid, face_uvw(face, vec2(q + ivec2(0, 1)) * h));
+  vec4 e = vec4(length(p10 - p00), length(p11 - p10), length(p01 - p11), length(p00 - p01));
+  float longest = max(max(e.x, e.y), max(e.z, e.w));
+  bool short_edge = min(min(e.x, e.y), min(e.z, e.w)) < 1e-3 * longest;
+  bool area = length(cross(p11 - p00, p01 - p10)) > 1e-3 * longest * longest;
+  return short_edge && area ? 1 : 0;
+}
+
 void main() {
   int n = u_tessellation;
   int per_face = kVerticesPerQuad * n * n;
@@ -90,6 +107,7 @@ void main() {
   float h = 1.0 / float(n);
   if (r < 3) {  // the chord triangle
     v_xy = vec2(q + TRIANGLE_CORNERS[3 * tri + r]) * h;
+    v_collapsed = quad_collapses(solid, face, q, h);
     v_world = solid_point(solid, face_uvw(face, v_xy));
     gl_Position = clip_of(v_world);
     return;
@@ -105,6 +123,9 @@ void main() {
   vec3 wa = solid_point(solid, face_uvw(face, xa));
   vec3 wb = solid_point(solid, face_uvw(face, xb));
   vec3 wc = solid_point(solid, face_uvw(face, xc));
+  // Growth fragments polish from seeds off the face: only the box around a collapsed edge (a
+  // pole seen end-on) runs the search when that fails.
+  v_collapsed = length(wb - wa) < 1e-3 * max(length(wc - wa), length(wc - wb)) ? quad_collapses(solid, face, q, h) : 0;
   vec4 ca = clip_of(wa), cb = clip_of(wb);
   vec2 sa = ndc_of(ca), sb = ndc_of(cb);
   bool grow = border;

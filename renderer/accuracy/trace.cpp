@@ -57,16 +57,36 @@ PixelTrace trace_pixels(RenderDevice& device, const Scene& scene, Method method)
   with_method.method = method;
   ResolvedScene resolved = resolve_scene(std::move(with_method));
   const ResolvedCamera& cam = resolved.camera;
+  method = resolved.method;
+  const bool rasterized = method_info(method).rasterized;
+  out.rasterized = rasterized;
+  constexpr unsigned kOutputs = kOutDepth | kOutNormal | kOutEntry | kOutExit;
+  // Segment mode receives world rays rounded to float; a rasterized method computes its rays
+  // itself, in float in the program's coordinates: rounded there, they are the rays it traces
+  // (far from the origin the two roundings differ by more than the depth tolerance).
+  glm::dvec3 origin(0.0);
+  double scale = 1.0;
+  if (rasterized) {
+    const RenderPlan plan = plan_render(resolved, kOutputs);
+    origin = plan.frame_origin, scale = plan.frame_scale;
+  }
   out.segments.reserve(static_cast<std::size_t>(cam.width) * cam.height);
   for (int y = 0; y < cam.height; ++y)
-    for (int x = 0; x < cam.width; ++x) out.segments.push_back(float_rounded(pixel_segment(cam, x, y)));
-  method = resolved.method;
-  if (!method_info(method).rasterized) {
+    for (int x = 0; x < cam.width; ++x) {
+      const Segment s = pixel_segment(cam, x, y);
+      if (!rasterized) {
+        out.segments.push_back(float_rounded(s));
+        continue;
+      }
+      const Segment local = float_rounded(Segment{(s.p - origin) / scale, (s.q - origin) / scale});
+      out.segments.push_back({origin + scale * local.p, origin + scale * local.q});
+    }
+  if (!rasterized) {
     // Each solid with the method that traces it in a render (auto: per solid).
     out.hits = trace_segments(device, scene.solids, out.segments, resolved.solid_methods, scene.method_options);
     return out;
   }
-  const Frame frame = render_frame(device, std::move(resolved), kOutDepth | kOutNormal | kOutEntry | kOutExit).frame;
+  const Frame frame = render_frame(device, std::move(resolved), kOutputs).frame;
   out.hits.reserve(out.segments.size());
   for (std::size_t i = 0; i < out.segments.size(); ++i) out.hits.push_back(hit_from_frame(frame, i));
   return out;

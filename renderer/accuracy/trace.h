@@ -21,11 +21,14 @@ std::vector<SegmentHit> trace_segments(RenderDevice& device, const std::vector<S
                                        const MethodOptions& options);
 
 /// The pixel rays of `scene` (camera.h pixel_segment, float-rounded) and each one's answer
-/// from `method` as a render resolves it (auto: per solid): traced in segment mode, or for a rasterized method (tessellate) read from
-/// the rendered image (its fragments compute the same rays in float on the GPU).
+/// from `method` as a render resolves it (auto: per solid): traced in segment mode, or for a
+/// rasterized method (tessellate, raster-newton) read from the rendered image; its fragments
+/// compute the rays in float in the program's coordinates, so there they are rounded (and
+/// given back in world coordinates, in double).
 struct PixelTrace {
   std::vector<Segment> segments;  // row 0 at the top
   std::vector<SegmentHit> hits;
+  bool rasterized = false;  // the method that ran rasterized its rays itself (in its own frame)
 };
 PixelTrace trace_pixels(RenderDevice& device, const Scene& scene, Method method);
 

@@ -9,6 +9,7 @@
 #include "renderer/core/error.h"
 #include "renderer/reference/curved_reference.h"
 #include "renderer/resolve/resolved_scene.h"
+#include "renderer/scene/methods.h"
 
 namespace tpps::peer {
 
@@ -33,7 +34,7 @@ void PeerStats::add(const PeerStats& o) {
 }
 
 std::vector<Method> peer_methods(bool faceted) {
-  std::vector<Method> m = {Method::Newton, Method::NewtonFd, Method::March, Method::Auto};
+  std::vector<Method> m = {Method::Newton, Method::NewtonFd, Method::March, Method::RasterNewton, Method::Auto};
   if (faceted) m.push_back(Method::Planes);
   return m;
 }
@@ -75,24 +76,40 @@ SceneResult run_peer_scene(RenderDevice& device, const PeerScene& ps, const std:
   for (Method m : methods) {
     MethodTally& tally = out.methods[m];
     std::vector<SegmentHit> hits;
+    bool own = false;               // a rasterized method ran: its own pixel rays
+    std::vector<Segment> own_rays;  // then those, and the segments
+    std::vector<PeerAnswer> own_answers;
     t0 = Clock::now();
     try {
       PixelTrace pt = trace_pixels(device, ps.scene, m);
-      for (std::size_t i = 0; i < pixels.size(); ++i)  // the peer must trace exactly the GPU's rays
-        if (pt.segments.size() != pixels.size() || pt.segments[i].p != pixels[i].p || pt.segments[i].q != pixels[i].q)
-          throw InternalError("peer: pixel rays differ from the GPU's");
+      if (pt.segments.size() != pixels.size()) throw InternalError("peer: pixel rays differ from the GPU's");
+      own = pt.rasterized;
+      if (own) {  // its own pixel rays (trace.h), traced again by the peer below
+        own_rays = std::move(pt.segments);
+      } else {
+        for (std::size_t i = 0; i < pixels.size(); ++i)  // the peer must trace exactly the GPU's rays
+          if (pt.segments[i].p != pixels[i].p || pt.segments[i].q != pixels[i].q)
+            throw InternalError("peer: pixel rays differ from the GPU's");
+      }
+      if (!method_info(m).rasterized) {  // raster-newton and tessellate render images only
+        auto seg = trace_segments(device, ps.scene.solids, ps.segments, m, ps.scene.method_options);
+        pt.hits.insert(pt.hits.end(), seg.begin(), seg.end());
+        if (own) own_rays.insert(own_rays.end(), ps.segments.begin(), ps.segments.end());
+      }
       hits = std::move(pt.hits);
-      auto seg = trace_segments(device, ps.scene.solids, ps.segments, m, ps.scene.method_options);
-      hits.insert(hits.end(), seg.begin(), seg.end());
     } catch (const UserError&) {
       ++tally.refused_scenes;
       continue;
     }
     tally.gpu_seconds = since(t0);
-    if (hits.size() != rays.size()) throw InternalError("peer: GPU answered a different number of rays");
+    for (std::size_t i = 0; i < own_rays.size(); ++i)  // the segments' answers are known already
+      own_answers.push_back(i < pixels.size() ? peer.trace(own_rays[i]) : answers[i]);
+    const std::vector<Segment>& judged = own ? own_rays : rays;
+    const std::vector<PeerAnswer>& truth = own ? own_answers : answers;
+    if (hits.size() != judged.size()) throw InternalError("peer: GPU answered a different number of rays");
     int kept = 0;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-      const PeerComparison c = judge(peer, answers[i], hits[i], rays[i], m);
+    for (std::size_t i = 0; i < judged.size(); ++i) {
+      const PeerComparison c = judge(peer, truth[i], hits[i], judged[i], m);
       ++tally.rays;
       if (c.verdict == PeerVerdict::Agree) {
         ++tally.agree;
@@ -105,10 +122,10 @@ SceneResult run_peer_scene(RenderDevice& device, const PeerScene& ps, const std:
         tally.holes += c.hole, tally.spurious += c.spurious, tally.depth += c.depth_off;
         tally.non_finite += c.non_finite;
         if (kept++ < keep_wrong) {
-          const SegmentHit ref = ps.faceted ? exact_intersect(ps.scene.solids[0], {rays[i]})[0]
-                                            : reference_intersect(ps.scene.solids[0], {rays[i]}, {.threads = 1})[0];
-          out.wrong.push_back(
-              {ps.family, to_string(m), ps.description, i < pixels.size(), rays[i], c, summarize(ref, rays[i], c.tau)});
+          const SegmentHit ref = ps.faceted ? exact_intersect(ps.scene.solids[0], {judged[i]})[0]
+                                            : reference_intersect(ps.scene.solids[0], {judged[i]}, {.threads = 1})[0];
+          out.wrong.push_back({ps.family, to_string(m), ps.description, i < pixels.size(), judged[i], c,
+                               summarize(ref, judged[i], c.tau)});
         }
       }
     }
@@ -122,7 +139,7 @@ std::string describe(const WrongCase& w) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "WRONG %s %s (%s %s): P=(%.9g, %.9g, %.9g) Q=(%.9g, %.9g, %.9g) method hit=%d [%.9g, %.9g] "
-                "peer hit=%d [%.9g, %.9g] (%d intervals) reference hit=%d [%.9g, %.9g] |dt|*len=%.3g tau=%.3g solid=",
+                "peer hit=%d [%.9g, %.9g] (%d intervals) reference hit=%d [%.9g, %.9g] |dt|*len=%.3g tau=%.3g scene=",
                 w.method.c_str(), w.family.c_str(), kind, w.pixel ? "pixel" : "segment", w.segment.p.x,
                 w.segment.p.y, w.segment.p.z, w.segment.q.x, w.segment.q.y, w.segment.q.z, c.method.hit,
                 c.method.t_in, c.method.t_out, c.peer.hit, c.peer.t_in, c.peer.t_out, c.peer.intervals, w.reference.hit,

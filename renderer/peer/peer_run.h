@@ -47,7 +47,8 @@ struct SceneResult {
   std::vector<WrongCase> wrong;  // at most `keep_wrong` per method
 };
 
-/// The GPU methods compared: newton, newton-fd, march, auto, and planes when `faceted`.
+/// The GPU methods compared: newton, newton-fd, march, raster-newton (pixel rays only: it
+/// renders images), auto, and planes when `faceted`.
 std::vector<Method> peer_methods(bool faceted);
 
 /// Runs `scene` through `methods` and the peer.

@@ -145,7 +145,6 @@ PeerScene random_peer_scene(const std::string& family, std::mt19937_64& rng, int
   PeerScene out;
   out.family = family;
   const json solid = solid_of(family, rng);
-  out.description = solid.dump();
   Scene& sc = out.scene;
   sc.solids.push_back(parse_solid(solid, "solids[0]", 0));
   try {
@@ -170,6 +169,13 @@ PeerScene random_peer_scene(const std::string& family, std::mt19937_64& rng, int
     cam.ortho_height = size * (0.8 + 0.7 * U(rng));
   }
   sc.image.width = sc.image.height = image;
+  // The scene as a request `tpps render` takes (pixel rays reproduce exactly; api.md).
+  json camera = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                 {"target", {cam.target->x, cam.target->y, cam.target->z}},
+                 {"up", {cam.up.x, cam.up.y, cam.up.z}},
+                 {"fov_y_deg", cam.fov_y_deg}};
+  if (cam.projection == Projection::Orthographic) camera["projection"] = "orthographic", camera["height"] = *cam.ortho_height;
+  out.description = json{{"solids", {solid}}, {"camera", camera}, {"image", {{"width", image}, {"height", image}}}}.dump();
   const bool graze = family == "vertex-graze";
   glm::dvec3 centroid(0.0);
   for (const glm::dvec3& p : sc.solids[0].points) centroid += p / double(sc.solids[0].points.size());

@@ -14,7 +14,7 @@ namespace tpps::peer {
 
 struct PeerScene {
   std::string family;
-  std::string description;  // the solid as JSON text, for reproducing a case
+  std::string description;  // the scene as a render request (JSON text), for reproducing a case
   Scene scene;              // one solid, a camera, image W×H
   std::vector<Segment> segments;  // float32-rounded
   bool faceted = false;     // convex faceted (the exact hull; planes applies)

@@ -208,6 +208,8 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
   plan.rasterized = method_info(method).rasterized;
   plan.instances = plan.rasterized ? static_cast<int>(solids.size()) : 1;
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
+  plan.frame_origin = prog.origin;
+  plan.frame_scale = prog.scale;
   plan.uniforms.insert(plan.uniforms.end(), prog.uniforms.begin(), prog.uniforms.end());
 }
 

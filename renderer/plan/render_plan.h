@@ -46,6 +46,10 @@ struct RenderPlan {
   std::string vertex_source;
   std::uint64_t program_key = 0;  // source hash: equal sources share a compiled program
   int width = 0, height = 0;
+  /// The program's coordinates: a world point x is (x − frame_origin) / frame_scale there
+  /// (centred on the bounds, about one unit in size), which is where the GPU rounds to float.
+  glm::dvec3 frame_origin{0.0};
+  double frame_scale = 1.0;
   std::vector<UniformValue> uniforms;
   /// Intersect mode: segment P and Q per texel, RGBA float rows from the bottom (GL order).
   std::vector<float> segment_p, segment_q;

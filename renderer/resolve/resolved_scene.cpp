@@ -1,5 +1,11 @@
 #include "renderer/resolve/resolved_scene.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
 #include "renderer/core/error.h"
 #include "renderer/geometry/face_curvature.h"
 
@@ -19,6 +25,17 @@ SolidFacts facts_at(const std::string& path, const Solid& solid, bool with_face_
 
 bool method_reads_face_bounds(Method method) { return method == Method::Newton || method == Method::March; }
 
+bool raster_newton_fits(const Scene& scene, const std::vector<Bounds>& bounds, const ResolvedCamera& cam) {
+  if (scene.solids.size() != 1 || scene.image.samples != 1) return false;
+  constexpr double kMargin = 1e-3;  // of the far distance: the bounds clear both ends of every pixel ray
+  for (const Bounds& b : bounds)
+    for (const glm::dvec3& c : b.corners()) {
+      const double w = glm::dot(c - cam.eye, cam.forward);
+      if (!(w > kMargin * cam.far) || !(w < (1.0 - kMargin) * cam.far)) return false;
+    }
+  return true;
+}
+
 ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
   gl::throw_if_stopped(stop);
   ResolvedScene r;
@@ -32,18 +49,34 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
     all_convex_faceted = all_convex_faceted && r.facts.back().faces.convex_faceted;
     bounds.push_back(r.facts.back().bounds);
   }
-  // auto chooses per solid: the closed form for what is certified convex faceted, newton for
-  // the rest, in one program; the scene's method is then newton (tiles, ENDS_MAY_BE_INSIDE).
-  r.method = asked != Method::Auto ? asked : all_convex_faceted ? Method::Planes : Method::Newton;
-  for (const SolidFacts& f : r.facts)
-    r.solid_methods.push_back(asked != Method::Auto ? asked : f.faces.convex_faceted ? Method::Planes : Method::Newton);
+  r.camera = resolve_camera(scene, bounds);
+  // auto: planes when every solid is certified convex faceted; raster-newton for one curved
+  // solid that lies wholly between the eye and the far plane (raster_newton_fits) when its
+  // face curvature is bounded; else per solid, the closed form for what is certified convex
+  // faceted and newton for the rest, in one program (the scene's method is then newton: tiles,
+  // ENDS_MAY_BE_INSIDE).
+  if (asked == Method::Auto && !all_convex_faceted && raster_newton_fits(scene, bounds, r.camera)) {
+    const std::array<double, 6> k = face_curvature_bounds(scene.solids[0], stop);
+    if (std::all_of(k.begin(), k.end(), [](double x) { return std::isfinite(x); })) {
+      r.method = Method::RasterNewton;
+      r.solid_methods = {Method::RasterNewton};
+      r.facts[0].face_curvature = k;
+    }
+  }
+  if (r.solid_methods.empty()) {
+    r.method = asked != Method::Auto ? asked : all_convex_faceted ? Method::Planes : Method::Newton;
+    for (const SolidFacts& f : r.facts)
+      r.solid_methods.push_back(asked != Method::Auto ? asked
+                                : f.faces.convex_faceted ? Method::Planes
+                                                         : Method::Newton);
+  }
   if (may_need_face_bounds)
     for (std::size_t i = 0; i < scene.solids.size(); ++i)
       if (method_reads_face_bounds(r.solid_methods[i]))
         r.facts[i] = facts_at("solids[" + std::to_string(i) + "]", scene.solids[i], true, stop);
   if (r.method == Method::RasterNewton)  // how far its coarse tessellation must grow
-    for (std::size_t i = 0; i < scene.solids.size(); ++i) r.facts[i].face_curvature = face_curvature_bounds(scene.solids[i], stop);
-  r.camera = resolve_camera(scene, bounds);
+    for (std::size_t i = 0; i < scene.solids.size(); ++i)
+      if (!r.facts[i].face_curvature) r.facts[i].face_curvature = face_curvature_bounds(scene.solids[i], stop);
   r.scene = std::move(scene);
   return r;
 }

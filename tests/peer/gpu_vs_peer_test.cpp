@@ -4,7 +4,7 @@
 // are held to the recorded counts: 0 where a method passes today, the count measured at the
 // time of writing for the pairs that fail (`// known failure, issue 15`) so the test is a
 // regression guard that can only go down. Set TPPS_PEER_WRONG=1 to print every wrong case
-// (P, Q, method, family, both answers, the solid as JSON).
+// (P, Q, method, family, both answers, the scene as a render request).
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -30,15 +30,19 @@ using Key = std::pair<std::string, Method>;
 // at segment ends, collapsed-face roots; before them newton/auto also missed segments wholly
 // inside, wrote t_in = 0 on the shell with the eye outside, reported false "ends inside" and
 // hits 1-4 ulps outside a vertex — now 0 on the cylinder sector, far, huge and vertex-graze):
-// - newton / auto: one ray each on the annulus, shell and sphere sector (a root missed where
-//   a face collapses; the bisection fallback finds most of them).
+// - newton: one ray on the annulus (a root missed where a face collapses; the bisection
+//   fallback finds most of them). auto renders these single curved solids with raster-newton
+//   and traces segments with march: its sphere-sector count is march's segment.
+// - raster-newton (and so auto): one pixel on the shell whose ray enters through face u=1 at
+//   w = 0.991 and leaves through the outer sphere 0.024 later: no fragment of face w=1 at that
+//   pixel polishes to the exit (its growth band seeds off the surface there), so the chord is
+//   a touch.
 // - march: one depth error on the sphere sector (before its bisection fallback for a missed
 //   partner: t_out past the true exit on the shell, sphere sector and annulus).
 // - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
 //   curved solid, and tiny solids (its absolute Δ = 1e-3).
 const std::map<Key, long>& recorded() {
   static const std::map<Key, long> r = {
-      {{"annulus-sector", Method::Auto}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
       {{"annulus-sector", Method::Newton}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
       {{"annulus-sector", Method::NewtonFd}, 16},  // known failure, issue 15: holes 15 spurious 0 depth 1
       {{"cylinder-sector", Method::NewtonFd}, 98},  // known failure, issue 15: holes 98 spurious 0 depth 0
@@ -51,7 +55,8 @@ const std::map<Key, long>& recorded() {
       {{"sphere-sector", Method::Auto}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-sector", Method::NewtonFd}, 167},  // known failure, issue 15: holes 167 spurious 0 depth 0
-      {{"sphere-shell", Method::Newton}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
+      {{"sphere-shell", Method::Auto}, 1},  // known failure, issue 13: holes 1 spurious 0 depth 0 (raster-newton)
+      {{"sphere-shell", Method::RasterNewton}, 1},  // known failure, issue 13: holes 1 spurious 0 depth 0
       {{"sphere-shell", Method::NewtonFd}, 107},  // known failure, issue 15: holes 107 spurious 0 depth 0
       {{"tetrahedron", Method::NewtonFd}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
       {{"tiny", Method::NewtonFd}, 113},  // known failure, issue 15: holes 113 spurious 0 depth 0

@@ -98,9 +98,9 @@ TEST(CertifiedFacts, BumpBetweenTheSamplesMakesTheFaceCurved) {
   EXPECT_NE(f.faces.reason.find("face w=1 is curved between its samples"), std::string::npos) << f.faces.reason;
   EXPECT_FALSE(f.faces.face_planar[5]);
   EXPECT_TRUE(f.faces.face_planar[4]);
-  // auto therefore runs newton on it, not planes.
+  // auto therefore runs a curved method on it (raster-newton: one solid), not planes.
   const ResolvedScene r = resolve_scene(parse_scene(scene_of(bumped_cube(1e-3))));
-  EXPECT_EQ(r.solid_methods.at(0), Method::Newton);
+  EXPECT_EQ(r.solid_methods.at(0), Method::RasterNewton);
   // The same solid without the bump is a cube: planes.
   json cube = bumped_cube(0.0);
   cube["weights"]["Z"] = "w";

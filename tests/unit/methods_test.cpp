@@ -1,5 +1,6 @@
 // Every GPU method on known answers: the paper's example, a non-convex solid's intervals,
 // applicability errors, auto's choice, several solids, anti-aliased coverage.
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "tests/unit/test_device.h"
@@ -78,21 +79,58 @@ TEST(Methods, PlanesRefusesCurvedSolids) {
   }
 }
 
-// What auto resolves to for a scene of `solid`.
+// What auto resolves to for a scene of `solid`, seen from an orbit of radius 8 (the whole
+// solid in front of the eye).
 Method auto_method(const Solid& solid) {
   Scene scene;
   scene.solids = {solid};
+  scene.camera.radius = 8.0;
   return resolve_scene(scene).method;
 }
 
-TEST(Methods, AutoPicksPlanesForFacetedAndNewtonForCurved) {
+TEST(Methods, AutoPicksPlanesForFacetedAndRasterNewtonForOneCurvedSolid) {
   EXPECT_EQ(auto_method(parse_solid(paper_solid(), "s", 0)), Method::Planes);
-  EXPECT_EQ(auto_method(parse_solid(annulus(), "s", 0)), Method::Newton);
+  EXPECT_EQ(auto_method(parse_solid(annulus(), "s", 0)), Method::RasterNewton);
   json hex = json::parse(R"({"preset": "hexahedron", "points": {"A": [0,0,0], "B": [1,0,0], "C": [1,1,0],
       "D": [0,1,0], "E": [0,0,1], "F": [1,0,1], "G": [1,1,1], "H": [0,1,1]}})");
   EXPECT_EQ(auto_method(parse_solid(hex, "s", 0)), Method::Planes);  // a unit cube
   hex["points"]["G"] = {1.3, 1.2, 1.4};  // bilinear faces now
-  EXPECT_EQ(auto_method(parse_solid(hex, "s", 0)), Method::Newton);
+  EXPECT_EQ(auto_method(parse_solid(hex, "s", 0)), Method::RasterNewton);
+}
+
+TEST(Methods, AutoKeepsNewtonWhereRasterNewtonDoesNotFit) {
+  // raster-newton finds surfaces, not segment ends: a pixel ray that may start or end inside
+  // the solid (eye in the bounds, far plane through them), several samples per pixel, or
+  // several solids (its t_out is the farthest surface of all) keep newton.
+  Scene scene;
+  scene.solids = {parse_solid(annulus(), "s", 0)};
+  scene.camera.radius = 8.0;
+  const ResolvedScene fits = resolve_scene(scene);
+  ASSERT_EQ(fits.method, Method::RasterNewton);
+  EXPECT_EQ(fits.solid_methods, std::vector<Method>{Method::RasterNewton});
+  ASSERT_TRUE(fits.facts[0].face_curvature);  // its growth bound, computed once
+  Scene near = scene;  // the default orbit (radius 2 max|coordinate| = 2) reaches into the bounds
+  near.camera.radius.reset();
+  EXPECT_EQ(resolve_scene(near).method, Method::Newton);
+  Scene inside = scene;
+  inside.camera.has_eye = true;
+  inside.camera.eye = 0.5 * (fits.facts[0].bounds.lo + fits.facts[0].bounds.hi);
+  inside.camera.target = inside.camera.eye + glm::dvec3(1, 0, 0);
+  EXPECT_EQ(resolve_scene(inside).method, Method::Newton);
+  Scene short_far = scene;
+  short_far.camera.far = 0.5 * glm::length(fits.camera.target - fits.camera.eye);
+  EXPECT_EQ(resolve_scene(short_far).method, Method::Newton);
+  Scene antialiased = scene;
+  antialiased.image.samples = 4;
+  EXPECT_EQ(resolve_scene(antialiased).method, Method::Newton);
+  Scene two = scene;
+  two.solids.push_back(parse_solid(paper_solid(), "s", 1));
+  const ResolvedScene mixed = resolve_scene(two);
+  EXPECT_EQ(mixed.method, Method::Newton);
+  EXPECT_EQ(mixed.solid_methods, (std::vector<Method>{Method::Newton, Method::Planes}));
+  Scene asked = scene;  // a method asked for is kept
+  asked.method = Method::Newton;
+  EXPECT_EQ(resolve_scene(asked).method, Method::Newton);
 }
 
 // Two unit cubes along x; an orthographic camera looking down -z sees both.
