@@ -28,10 +28,13 @@ bool method_reads_face_bounds(Method method) { return method == Method::Newton |
 bool raster_newton_fits(const Scene& scene, const std::vector<Bounds>& bounds, const ResolvedCamera& cam) {
   if (scene.solids.size() != 1 || scene.image.samples != 1) return false;
   constexpr double kMargin = 1e-3;  // of the far distance: the bounds clear both ends of every pixel ray
+  const bool ortho = cam.projection == Projection::Orthographic;
   for (const Bounds& b : bounds)
     for (const glm::dvec3& c : b.corners()) {
       const double w = glm::dot(c - cam.eye, cam.forward);
-      if (!(w > kMargin * cam.far) || !(w < (1.0 - kMargin) * cam.far)) return false;
+      // Pixel rays end on the far sphere around the eye (perspective) or the far plane (orthographic).
+      const double reach = ortho ? w : glm::length(c - cam.eye);
+      if (!(w > kMargin * cam.far) || !(reach < (1.0 - kMargin) * cam.far)) return false;
     }
   return true;
 }

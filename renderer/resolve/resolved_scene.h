@@ -26,7 +26,8 @@ struct ResolvedScene {
 };
 
 /// Whether auto may render `scene` with raster-newton: one solid, one sample per pixel, and
-/// every corner of its bounds strictly between the eye's plane and the far plane (so no pixel
+/// every corner of its bounds strictly in front of the eye's plane and nearer than the far
+/// end of the pixel rays (the far sphere, or plane when orthographic; so no pixel
 /// ray starts or ends inside it: raster-newton finds surfaces, not segment ends). With
 /// several solids raster-newton's t_out is the farthest surface of all, not the exit of the
 /// solid hit (api.md), so auto keeps newton there.
