@@ -1,5 +1,5 @@
 // tpps vertex program of raster-newton, assembled as #version + the generated solids
-// (solid_point) + face_param.glsl + this file. Like tessellate.vert.glsl there is no vertex
+// (solid_point) + face_param.glsl + raster_clip.glsl + this file. Like tessellate.vert.glsl there is no vertex
 // buffer: instance = solid, gl_VertexID picks face (6), quad (N x N), one of the quad's two
 // chord triangles and one of that triangle's 21 vertices: the triangle itself (3), then one
 // rectangle (two triangles, 6) per edge, which grows the triangle so that the tessellation
@@ -15,12 +15,7 @@
 //   plane on the pixel's ray and its extrapolated parameters): a seed on T's sheet. Other
 //   rectangles are drawn with zero area (the rasterizer drops them).
 
-uniform int u_tessellation;  // N: quads per face side
-uniform vec3 u_eye;          // camera, as in prelude.glsl
-uniform vec3 u_forward;
-uniform vec3 u_right;
-uniform vec3 u_up;
-uniform vec2 u_extent;
+uniform int u_tessellation;  // N: quads per face side (the camera: raster_clip.glsl)
 uniform vec2 u_grow[NUM_SOLIDS * 6];  // per solid and face: how far to grow, NDC x and y
 
 out vec3 v_world;  // a point of the chord triangle's plane, interpolated: gives the seed's t
@@ -35,15 +30,6 @@ const ivec2 TRIANGLE_CORNERS[6] = ivec2[](ivec2(0, 0), ivec2(1, 0), ivec2(1, 1),
 // Across edge e of triangle t: the neighbour's third corner (relative to the quad) at 3 t + e.
 const ivec2 ACROSS[6] = ivec2[](ivec2(0, -1), ivec2(2, 1), ivec2(0, 1), ivec2(1, 0), ivec2(1, 2), ivec2(-1, 0));
 const int RECT_CORNERS[6] = int[](0, 1, 2, 0, 2, 3);  // two triangles over rectangle corners 0..3
-
-// The clip space of the pixel rays (api.md "Pixel rays"), as in tessellate.vert.glsl: x and y
-// are the image-plane coordinates over their half extents, w the distance along the view
-// axis (1 when orthographic); z stays 0 (the fragment stage writes t as the depth).
-vec4 clip_of(vec3 world) {
-  vec3 rel = world - u_eye;
-  float w = ORTHOGRAPHIC ? 1.0 : dot(rel, u_forward);
-  return vec4(dot(rel, u_right) / u_extent.x, dot(rel, u_up) / u_extent.y, 0.0, w);
-}
 
 vec2 ndc_of(vec4 clip) { return clip.xy / clip.w; }
 

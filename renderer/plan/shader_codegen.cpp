@@ -240,7 +240,7 @@ std::string vertex_program(const std::vector<Solid>& solids, Method method, cons
                            const gl::StopToken& stop) {
   if (!method_info(method).rasterized) return shader_file("footprint.vert.glsl");
   return "#version 450 core\n" + generate_solids_glsl(solids, features, stop) + shader_file("face_param.glsl") + "\n" +
-         shader_file(method_info(method).vertex_file);
+         shader_file("raster_clip.glsl") + "\n" + shader_file(method_info(method).vertex_file);
 }
 
 std::uint64_t source_hash(const std::string& source) { return fnv1a64(source); }
