@@ -98,6 +98,16 @@ bool is_constant(const Node& node) {
   return true;
 }
 
+bool has_kinks(const Node& node) {
+  if (node.op == Op::Call &&
+      (node.func == Func::Abs || node.func == Func::Min || node.func == Func::Max || node.func == Func::Sign) &&
+      !is_constant(node))
+    return true;
+  for (const NodePtr& arg : node.args)
+    if (arg && has_kinks(*arg)) return true;
+  return false;
+}
+
 bool equal(const Node& a, const Node& b) {
   if (&a == &b) return true;
   if (a.op != b.op || a.args.size() != b.args.size()) return false;

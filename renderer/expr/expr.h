@@ -111,6 +111,11 @@ NodePtr call(Func func, std::vector<NodePtr> args);
 /// True when the expression does not depend on any variable.
 bool is_constant(const Node& node);
 
+/// True when the expression calls abs, min, max or sign on something that depends on a
+/// variable: its derivatives jump where that argument crosses zero, so a bound from the
+/// symbolic second derivatives holds only between those kinks.
+bool has_kinks(const Node& node);
+
 /// Structural equality (same ops, functions, variables and number values).
 bool equal(const Node& a, const Node& b);
 

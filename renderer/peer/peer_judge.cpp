@@ -71,9 +71,11 @@ PeerComparison judge(const EmbreePeer& peer, const PeerAnswer& base, const Segme
   // A parity defect (a lone crossing within float32 reach of a vertex or edge): the peer
   // cannot decide this segment, so only the perturbed answers count.
   const bool undecided = base.defects > 0;
-  // The touch threshold is a cut through a continuum: compare the chords with touches kept too.
-  const bool agrees_base =
-      same(c.peer, c.method, tau_t) || same(summarize(base, s, 0.0), summarize(hit, s, 0.0), tau_t);
+  // The touch threshold is a cut through a continuum: compare the chords with touches kept
+  // too, when both answers have as many of them (two touches at a and b are no chord [a, b]).
+  const Summary peer_all = summarize(base, s, 0.0), method_all = summarize(hit, s, 0.0);
+  const bool agrees_base = same(c.peer, c.method, tau_t) ||
+                           (peer_all.intervals == method_all.intervals && same(peer_all, method_all, tau_t));
   if (!undecided && agrees_base) return c;
   c.hole = c.peer.hit && !c.method.hit;
   c.spurious = !c.peer.hit && c.method.hit;

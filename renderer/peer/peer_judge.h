@@ -9,7 +9,7 @@
 //   4 ulps of S) and accept t within 10⁻⁶ of the ends (8 ulps of |Q − P| ≤ 2S); 64 covers
 //   those with a factor ≥ 4 and is still 8·10⁻⁶ of the scene.
 // - A touch (an inside-interval shorter than τ) equals a miss, for the method and the peer.
-//   Answers whose chords, touches kept, agree within τ at both ends agree: a chord 1.02 τ
+//   Answers whose chords, touches kept, are as many and agree within τ at both ends agree: a chord 1.02 τ
 //   long against the same chord 0.98 τ long is the same answer on either side of the
 //   threshold (a thin solid about τ thick), not a hole or a spurious hit. A miss against a
 //   chord of τ or longer stays a mismatch.

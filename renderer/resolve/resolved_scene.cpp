@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/core/error.h"
+#include "renderer/scene/scene_json.h"
 #include "renderer/geometry/face_curvature.h"
 
 namespace tpps {
@@ -27,6 +28,12 @@ bool method_reads_face_bounds(Method method) { return method == Method::Newton |
 
 bool raster_newton_fits(const Scene& scene, const std::vector<Bounds>& bounds, const ResolvedCamera& cam) {
   if (scene.solids.size() != 1 || scene.image.samples != 1) return false;
+  // Its triangles within the limit (method_options.tessellation is checked against the method
+  // asked for, which is auto), and a curvature bound that holds everywhere: weights with kinks
+  // (abs, min, max, sign) bend where their second derivatives do not say (face_curvature.h).
+  if (rasterized_triangles(Method::RasterNewton, scene.method_options, 1) > kMaxTessellationTriangles) return false;
+  for (const expr::NodePtr& weight : scene.solids[0].weights)
+    if (expr::has_kinks(*weight)) return false;
   constexpr double kMargin = 1e-3;  // of the far distance: the bounds clear both ends of every pixel ray
   const bool ortho = cam.projection == Projection::Orthographic;
   for (const Bounds& b : bounds)

@@ -25,7 +25,9 @@ struct ResolvedScene {
   ResolvedCamera camera;
 };
 
-/// Whether auto may render `scene` with raster-newton: one solid, one sample per pixel, and
+/// Whether auto may render `scene` with raster-newton: one solid without kinks in its weights
+/// (abs, min, max, sign: its growth bound holds only between them), its triangles within
+/// kMaxTessellationTriangles, one sample per pixel, and
 /// every corner of its bounds strictly in front of the eye's plane and nearer than the far
 /// end of the pixel rays (the far sphere, or plane when orthographic; so no pixel
 /// ray starts or ends inside it: raster-newton finds surfaces, not segment ends). With

@@ -39,6 +39,11 @@ int tessellation_for(Method method, const MethodOptions& options) {
   return options.tessellation > 0 ? options.tessellation : method_info(method).default_tessellation;
 }
 
+long long rasterized_triangles(Method method, const MethodOptions& options, std::size_t solids) {
+  const long long n = tessellation_for(method, options);
+  return 2LL * method_info(method).vertices_per_quad * n * n * static_cast<long long>(solids);
+}
+
 std::string to_string(Method method) { return method_info(method).name; }
 
 std::string available_method_names() {

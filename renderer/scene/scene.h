@@ -65,6 +65,10 @@ struct MethodOptions {
 /// N of a rasterized method's grid: method_options.tessellation when given, else the
 /// method's default (tessellate 32, raster-newton 8; methods.cpp).
 int tessellation_for(Method method, const MethodOptions& options);
+/// Triangles a rasterized method draws for `solids` solids: 2·vertices_per_quad·N² each (6
+/// faces of N² quads; raster-newton's quads carry their growth rectangles), for the limit
+/// kMaxTessellationTriangles (scene_json.h).
+long long rasterized_triangles(Method method, const MethodOptions& options, std::size_t solids);
 
 struct Light {
   std::optional<glm::dvec3> direction;  // direction the light travels; default: from the eye

@@ -182,7 +182,7 @@ void check_tessellate_options(const Scene& scene) {
   const MethodInfo& info = method_info(scene.method);
   if (!info.rasterized) return;
   const long long n = tessellation_for(scene.method, scene.method_options);
-  const long long triangles = 2LL * info.vertices_per_quad * n * n * static_cast<long long>(scene.solids.size());
+  const long long triangles = rasterized_triangles(scene.method, scene.method_options, scene.solids.size());
   if (triangles > kMaxTessellationTriangles)
     throw UserError("method_options.tessellation",
                     std::to_string(n) + " gives " + std::to_string(triangles) + " triangles for " +

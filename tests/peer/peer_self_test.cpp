@@ -165,6 +165,14 @@ TEST(PeerJudge, AChordOnEitherSideOfTheTouchThresholdIsTheSameAnswer) {
   SegmentHit shifted = wider;  // ends 1.5 τ off: wrong though both chords straddle the threshold
   shifted.t_in += 1.5 * 1.02 * chord / len, shifted.t_out += 1.5 * 1.02 * chord / len;
   EXPECT_EQ(judge(peer, base, shifted, s, Method::Newton, just_over).verdict, PeerVerdict::Wrong);
+  // Two touches of the peer at a and b are no chord [a, b]: a method that joins them does not
+  // agree outright (the real peer's perturbed answers, whole chords, then call it ambiguous).
+  PeerAnswer touches;
+  touches.intervals = {{whole.t_in, whole.t_in + 0.1 * chord / len}, {whole.t_out - 0.1 * chord / len, whole.t_out}};
+  SegmentHit joined;
+  joined.hit = true, joined.t_in = whole.t_in, joined.t_out = whole.t_out;
+  const JudgeTolerance fifth{0.5 * chord / tau_per_ulp, 8.0};  // τ = chord / 2: the touches are 0.1 of it
+  EXPECT_NE(judge(peer, touches, joined, s, Method::Newton, fifth).verdict, PeerVerdict::Agree);
 }
 
 }  // namespace

@@ -128,6 +128,14 @@ TEST(Methods, AutoKeepsNewtonWhereRasterNewtonDoesNotFit) {
   const ResolvedScene mixed = resolve_scene(two);
   EXPECT_EQ(mixed.method, Method::Newton);
   EXPECT_EQ(mixed.solid_methods, (std::vector<Method>{Method::Newton, Method::Planes}));
+  json kinked = annulus();  // a kink: the growth bound holds only between kinks
+  kinked["weights"]["Z"] = "w*(1+0.1*abs(u-0.5))";
+  Scene with_kink = scene;
+  with_kink.solids = {parse_solid(kinked, "s", 0)};
+  EXPECT_EQ(resolve_scene(with_kink).method, Method::Newton);
+  Scene fine = scene;  // N = 1024 would draw 88 M triangles
+  fine.method_options.tessellation = 1024;
+  EXPECT_EQ(resolve_scene(fine).method, Method::Newton);
   Scene asked = scene;  // a method asked for is kept
   asked.method = Method::Newton;
   EXPECT_EQ(resolve_scene(asked).method, Method::Newton);
