@@ -18,6 +18,25 @@ const float kGrazing = 0.25;        // |cos| of ray and normal below which the f
 
 uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthest (GL_GREATER)
 
+// newton's search on this fragment's face: its five seeds over the bounds span, each capped
+// like the polish. An accepted root replaces (root, n) when none was `found` yet or when it is
+// nearer (entry pass) or farther (exit pass); true when a root is held afterwards.
+bool search_face(vec3 P, vec3 D, vec2 span, bool found, inout vec3 root, inout vec3 n, inout int iterations) {
+  for (int k = 0; k < 5; ++k) {
+    vec3 r2, n2, inward2;
+    if (!newton_face_steps(v_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
+                           r2, n2, inward2, iterations) ||
+        !accept_root(v_solid, v_face, P, D, r2))
+      continue;
+    if (!found || (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z)) {
+      root = r2;
+      n = n2;
+      found = true;
+    }
+  }
+  return found;
+}
+
 void main() {
   vec3 P, Q;
   fragment_segment(vec2(0.5), P, Q);
@@ -33,18 +52,7 @@ void main() {
   // near the seed is nearly singular and Newton leaves the face): newton's search on this face
   // (its five seeds over the bounds span) decides, as for newton itself.
   if (!found && v_collapsed != 0 && solid_span(v_solid, P, Q, span)) {
-    for (int k = 0; k < 5; ++k) {
-      vec3 r2, n2, inward2;
-      if (!newton_face_steps(v_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
-                             r2, n2, inward2, iterations) ||
-          !accept_root(v_solid, v_face, P, D, r2))
-        continue;
-      if (!found || (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z)) {
-        root = r2;
-        n = n2;
-        found = true;
-      }
-    }
+    found = search_face(P, D, span, found, root, n, iterations);
   }
   if (!found) discard;
   // Near a silhouette of the face the ray meets it twice, and both crossings may lie over one
@@ -52,17 +60,7 @@ void main() {
   // newton's search on this face (its five seeds over the bounds span, each capped like the
   // polish), and the pass keeps the nearest or the farthest root found.
   if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(v_solid, P, Q, span)) {
-    for (int k = 0; k < 5; ++k) {
-      vec3 r2, n2, inward2;
-      if (!newton_face_steps(v_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
-                             r2, n2, inward2, iterations) ||
-          !accept_root(v_solid, v_face, P, D, r2))
-        continue;
-      if (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z) {
-        root = r2;
-        n = n2;
-      }
-    }
+    search_face(P, D, span, true, root, n, iterations);
   }
   float t = root.z;
   gl_FragDepth = t;
