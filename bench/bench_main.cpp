@@ -1,6 +1,7 @@
 // tpps_bench: scenes × methods × resolutions, side by side in one run: compile, render,
 // read-back and encode times, Mrays/s, and depth error against the exact oracle (faceted
-// scenes). Writes JSON rows; bench/plot.py draws the charts.
+// scenes) or the CPU reference (curved ones); for curved scenes also Embree on the same pixel
+// rays (bench_embree.h). Writes JSON rows; bench/plot.py draws the charts.
 #include <algorithm>
 #include <cmath>
 #include <chrono>
@@ -8,11 +9,13 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "bench/bench_e2e.h"
+#include "bench/bench_embree.h"
 #include "bench/bench_null.h"
 #include "renderer/accuracy/accuracy_report.h"
 #include "renderer/accuracy/curved_accuracy.h"
@@ -113,7 +116,10 @@ int main(int argc, char** argv) {
   app.add_flag("--end-to-end-only", end_to_end_only, "only the end-to-end rows (plan to encoded bytes, PNG and EXR)");
   bool encoders = false;
   app.add_flag("--encoders", encoders, "also every PNG and EXR compression on one 1080p frame (encode ms, bytes)");
-  app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march, tessellate, raster-newton)");
+  app.add_option("--method", only_methods, "only these series (repeatable; null, newton-fd, newton, planes, march, tessellate, raster-newton, embree)");
+  int embree_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  app.add_option("--embree-threads", embree_threads, "threads for the embree series (default: every core, as llvmpipe uses)")
+      ->check(CLI::Range(1, 256));
   app.add_option("--scene", only_scenes, "only these scenes (repeatable; tetrahedron, prism, cylinder-sector, or any examples/*.json name)");
   app.add_flag("--no-accuracy", no_accuracy, "skip the oracle comparison (timing experiments)");
   CLI11_PARSE(app, argc, argv);
@@ -200,6 +206,12 @@ int main(int argc, char** argv) {
         rows.push_back(row);
       }
     }
+    const bool want_embree = only_methods.empty() ||
+                             std::find(only_methods.begin(), only_methods.end(), "embree") != only_methods.end();
+    if (!faceted && want_embree)
+      for (json& row : tpps::bench::embree_rows(base, name, sizes, repeats, embree_threads, quick, no_accuracy, accuracy_w,
+                                                accuracy_h))
+        rows.push_back(std::move(row));
   }
   std::ofstream out(output + ".tmp");
   out << json{{"rows", rows}, {"end_to_end", end_to_end}, {"encoders", encoder}, {"repeats", repeats}, {"quick", quick}}.dump(1) << "\n";

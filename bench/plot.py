@@ -4,8 +4,10 @@
   python3 bench/plot.py bench/results/bench.json bench/results/stability.json -o bench/results
 
 speed_vs_accuracy.png: ms/frame (1920x1080 when measured, else the largest size) against the
-max depth error |t - t_exact| from the oracle (faceted scenes), both log; one series per method,
-parameter sweeps (delta, max_iterations, tessellation N) drawn as lines; the null-shader floor as a dashed line.
+max depth error |t - t_exact| from the oracle (faceted scenes) or the CPU reference (curved ones), both
+log; one series per method and Embree (curved scenes: first hits on a tessellation, BVH built
+beforehand), parameter sweeps (delta, max_iterations, tessellation N, Embree's chord tolerance)
+drawn as lines; the null-shader floor as a dashed line.
 equal-time.md: the tessellation baseline's depth error at each ray method's frame time.
 stability.png: wrong-segment rate by family x method.
 """
@@ -21,7 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLORS = {"exact": "tab:gray", "newton-fd": "tab:red", "newton": "tab:blue", "planes": "tab:green", "march": "tab:purple",
-          "tessellate": "tab:orange", "raster-newton": "tab:cyan", "null": "black"}
+          "tessellate": "tab:orange", "raster-newton": "tab:cyan", "embree": "tab:brown", "null": "black"}
 
 
 def speed_vs_accuracy(rows, out_path):
@@ -48,7 +50,8 @@ def speed_vs_accuracy(rows, out_path):
                 ax.plot([p[0] for p in line], [p[1] for p in line], color=color, ls=":", marker="o", ms=4,
                         label=f"{name} sweep: {sweep}")
                 for x, y, r in pts:
-                    value = {"delta": r["delta"], "tessellation": r.get("tessellation")}.get(sweep, r["max_iterations"])
+                    value = {"delta": r["delta"], "tessellation": r.get("tessellation"),
+                             "tolerance": r.get("chord_tolerance")}.get(sweep, r["max_iterations"])
                     ax.annotate(f"{'N' if sweep == 'tessellation' else sweep}={value}", (x, y),
                                 fontsize=7, xytext=(3, 3), textcoords="offset points")
         ax.set_xscale("log")
@@ -92,7 +95,8 @@ def equal_time(rows, out_path):
             else:  # slower than the finest tessellation measured: the finest is an upper bound
                 te, n = below[-1]["accuracy"]["depth"]["t"]["max"], f"> {below[-1]['tessellation']}"
             ratio = te / max(err, 1e-12)
-            lines.append(f"| {scene} | {w}×{h} | {r['method']} | {ms:.1f} | {err:.2g} | {n} | {te:.2g} | {ratio:.2g}× |")
+            name = r["method"] + (f" ({r['triangles']} triangles, BVH {r['bvh_ms']:.0f} ms apart)" if r["method"] == "embree" else "")
+            lines.append(f"| {scene} | {w}×{h} | {name} | {ms:.1f} | {err:.2g} | {n} | {te:.2g} | {ratio:.2g}× |")
     with open(out_path, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -6,6 +6,8 @@
 // pixels the surface does not. The depth is the polished t, so the driver's two depth passes
 // (renderer/gl/driver.cpp draw_rasterized, which sets u_raster_pass) keep the nearest root
 // (colour, entry, normal) and the farthest (exit), as for tessellate. Replaces main.glsl.
+// A solid of SOLID_HULL (certified convex faceted, drawn as its hull's facets) is traced by
+// the closed form instead (hull_fragment): planes_intersect, method_planes.glsl renamed.
 
 in vec3 v_world;
 in vec2 v_xy;
@@ -37,9 +39,45 @@ bool search_face(vec3 P, vec3 D, vec2 span, bool found, inout vec3 root, inout v
   return found;
 }
 
+// The outputs of a fragment of solid v_solid whose ray meets it at t (Lambert shading with `normal`).
+void write_fragment(vec3 D, float t, vec3 normal, vec3 uvw, int face, int iterations) {
+  gl_FragDepth = t;
+  float lambert = max(dot(normal, -u_light_dir), 0.0);
+  out_color = color_output(vec4(solid_color(v_solid) * (0.15 + 0.85 * lambert), 1.0));
+  if (WRITE_DATA) {
+    out_depth = vec4(t * length(D) * u_length_unit, t, t, float(v_solid));  // .z (t_out) from the second pass
+    out_normal = vec4(normal, float(iterations));
+    out_entry = vec4(uvw, float(face));
+    out_exit = vec4(uvw, float(face));
+  }
+  if (WRITE_INTERVALS) {
+    out_more0 = vec4(t, -1.0, -1.0, -1.0);  // .x (out1) from the second pass
+    out_more1 = vec4(-1.0, -1.0, -1.0, 1.0);
+  }
+}
+
+#ifdef RASTER_HULLS
+// A fragment of a hull facet: the closed form's clip of the pixel's ray against the solid's
+// planes gives the entry (pass 0) or the exit (pass 1) of the whole solid, whichever facet
+// the fragment belongs to; a ray that misses the polytope is discarded.
+void hull_fragment(vec3 P, vec3 Q) {
+  Hit h = planes_intersect(v_solid, P, Q, vec2(0.0, 1.0));
+  if (!h.hit) discard;
+  bool exit_pass = u_raster_pass == 1;
+  write_fragment(Q - P, exit_pass ? h.t_out : h.t_in, h.normal, exit_pass ? h.uvw_out : h.uvw_in,
+                 exit_pass ? h.face_out : h.face_in, h.iterations);
+}
+#endif
+
 void main() {
   vec3 P, Q;
   fragment_segment(vec2(0.5), P, Q);
+#ifdef RASTER_HULLS
+  if (SOLID_HULL[v_solid]) {
+    hull_fragment(P, Q);
+    return;
+  }
+#endif
   vec3 D = Q - P;
   int iterations = 0;
   vec3 seed = vec3(v_xy, dot(v_world - P, D) / dot(D, D));
@@ -62,21 +100,7 @@ void main() {
   if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(v_solid, P, Q, span)) {
     search_face(P, D, span, true, root, n, iterations);
   }
-  float t = root.z;
-  gl_FragDepth = t;
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
   if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it
-  float lambert = max(dot(normal, -u_light_dir), 0.0);
-  out_color = color_output(vec4(solid_color(v_solid) * (0.15 + 0.85 * lambert), 1.0));
-  if (WRITE_DATA) {
-    vec3 uvw = face_uvw(v_face, root.xy);
-    out_depth = vec4(t * length(D) * u_length_unit, t, t, float(v_solid));  // .z (t_out) from the second pass
-    out_normal = vec4(normal, float(iterations));
-    out_entry = vec4(uvw, float(v_face));
-    out_exit = vec4(uvw, float(v_face));
-  }
-  if (WRITE_INTERVALS) {
-    out_more0 = vec4(t, -1.0, -1.0, -1.0);  // .x (out1) from the second pass
-    out_more1 = vec4(-1.0, -1.0, -1.0, 1.0);
-  }
+  write_fragment(D, root.z, normal, face_uvw(v_face, root.xy), v_face, iterations);
 }

@@ -7,6 +7,9 @@ uniform vec3 u_forward;
 uniform vec3 u_right;
 uniform vec3 u_up;
 uniform vec2 u_extent;
+// The solid this draw rasterizes: the driver draws one solid at a time (so that the exit pass
+// keeps to the solid the entry pass found: renderer/gl/driver.cpp draw_rasterized).
+uniform int u_solid;
 
 // The clip space of the pixel rays (api.md "Pixel rays"): x and y are the image-plane
 // coordinates over their half extents, w the distance along the view axis (1 when

@@ -14,9 +14,12 @@
 //   the edge grown by u_grow, and its fragments carry T's plane extended (the point of T's
 //   plane on the pixel's ray and its extrapolated parameters): a seed on T's sheet. Other
 //   rectangles are drawn with zero area (the rasterizer drops them).
+// A solid of SOLID_HULL (auto's choice for a certified convex faceted solid in a scene with a
+// curved one) is drawn as its hull instead: hull_vertex below.
 
-uniform int u_tessellation;  // N: quads per face side (the camera: raster_clip.glsl)
+uniform int u_tessellation;  // N: quads per face side (the camera and u_solid: raster_clip.glsl)
 uniform vec2 u_grow[NUM_SOLIDS * 6];  // per solid and face: how far to grow, NDC x and y
+uniform int u_raster_pass;  // 0: the nearest surface (entry), 1: the farthest (exit)
 
 out vec3 v_world;  // a point of the chord triangle's plane, interpolated: gives the seed's t
 out vec2 v_xy;     // the face parameters (x, y) there (extrapolated): the seed's (x, y)
@@ -65,6 +68,87 @@ bool plane_point(vec2 s, vec3 A, vec3 B, vec3 C, out vec3 X, out vec2 bc) {
 // area: the face's parametrization collapses there (a pole, an apex), where Newton's polish
 // from a seed near the collapse may leave the face. A face collapsed as a whole (an edge of
 // the solid, e.g. a cylinder's axis) has no area and no root: its fragments need no search.
+// Corner `corner` (0..3, RECT_CORNERS) of the rectangle that grows the screen edge sa-sb by the
+// box g: the edge extended by g's support along it, and widened by it across.
+vec2 grown_corner(vec2 sa, vec2 sb, vec2 g, int corner) {
+  vec2 d = sb - sa;
+  d = dot(d, d) > 0.0 ? normalize(d) : vec2(1.0, 0.0);  // a collapsed edge: a box around the point
+  vec2 across = vec2(-d.y, d.x);
+  float along_ext = box_support(g, d), across_ext = box_support(g, across);
+  vec2 p = corner == 1 || corner == 2 ? sb + d * along_ext : sa - d * along_ext;
+  return p + across * (corner >= 2 ? across_ext : -across_ext);
+}
+
+#ifdef RASTER_HULLS
+const int kHullTriangles = 56;  // every triple of the 8 corners: C(8, 3)
+
+// The `index`-th triple i < j < k of the corners 0..7.
+ivec3 corner_triple(int index) {
+  int c = 0;
+  for (int i = 0; i < 8; ++i)
+    for (int j = i + 1; j < 8; ++j)
+      for (int k = j + 1; k < 8; ++k)
+        if (c++ == index) return ivec3(i, j, k);
+  return ivec3(0, 1, 2);
+}
+
+// A solid traced by the closed form (planes) is certified convex faceted: its face planes
+// bound exactly the convex hull of its 8 corner images (renderer/geometry/face_planes.cpp), so
+// a pixel's ray meets it iff it meets a facet of that hull that faces the eye (entry, pass 0) or
+// faces away (exit, pass 1). Vertex `index` (21 per triple, as for a chord triangle) draws the
+// triangle of a corner triple when all corners lie on one side of its plane (a hull facet,
+// within a tolerance that only ever adds triangles), the first of coincident corners standing
+// for them all, grown on every edge by u_grow (one pixel: the facets are exact). The fragment
+// stage clips the pixel's ray against the planes (planes_intersect).
+void hull_vertex(int solid, int index) {
+  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // dropped: no facet, or not this pass's side
+  v_solid = solid;
+  v_face = 0;
+  v_collapsed = 0;
+  v_xy = vec2(0.0);
+  vec3 c[8];
+  for (int m = 0; m < 8; ++m) c[m] = solid_point(solid, vec3(m & 1, (m >> 1) & 1, (m >> 2) & 1));
+  float size = 0.0;
+  for (int m = 1; m < 8; ++m) size = max(size, length(c[m] - c[0]));
+  int tri = index / 21;
+  int r = index - 21 * tri;
+  ivec3 t = corner_triple(tri);
+  for (int m = 0; m < 8; ++m) {
+    bool earlier_copy = false;
+    for (int e = 0; e < 3; ++e) earlier_copy = earlier_copy || (m < t[e] && length(c[m] - c[t[e]]) <= 1e-6 * size);
+    if (earlier_copy) return;
+  }
+  vec3 A = c[t.x], B = c[t.y], C = c[t.z];
+  vec3 nrm = cross(B - A, C - A);
+  float area = length(nrm);
+  if (!(area > 1e-6 * size * size)) return;  // collinear: no facet
+  float lo = 0.0, hi = 0.0;
+  for (int m = 0; m < 8; ++m) {
+    float s = dot(c[m] - A, nrm) / area;
+    lo = min(lo, s);
+    hi = max(hi, s);
+  }
+  float tol = 1e-4 * size;
+  if (hi > tol && lo < -tol) return;  // corners on both sides: inside the hull
+  vec3 outward = hi <= tol ? nrm : -nrm;
+  vec3 view = ORTHOGRAPHIC ? u_forward : A - u_eye;
+  float facing = dot(outward, view) / (area * length(view));  // < 0: faces the eye
+  bool both = hi <= tol && lo >= -tol;                       // all corners in one plane
+  if (!both && (u_raster_pass == 0 ? facing > 1e-3 : facing < -1e-3)) return;
+  vec2 sa, sb;
+  vec3 X[3] = vec3[](A, B, C);
+  v_world = A;
+  if (r < 3) {
+    gl_Position = clip_of(X[r]);
+    return;
+  }
+  int edge = (r - 3) / 6;
+  sa = ndc_of(clip_of(X[edge]));
+  sb = ndc_of(clip_of(X[(edge + 1) % 3]));
+  gl_Position = vec4(grown_corner(sa, sb, u_grow[solid * 6], RECT_CORNERS[(r - 3) % 6]), 0.0, 1.0);
+}
+#endif
+
 int quad_collapses(int solid, int face, ivec2 q, float h) {
   vec3 p00 = solid_point(solid, face_uvw(face, vec2(q) * h));
   vec3 p10 = solid_point(solid, face_uvw(face, vec2(q + ivec2(1, 0)) * h));
@@ -78,6 +162,12 @@ int quad_collapses(int solid, int face, ivec2 q, float h) {
 }
 
 void main() {
+#ifdef RASTER_HULLS
+  if (SOLID_HULL[u_solid]) {
+    hull_vertex(u_solid, gl_VertexID);
+    return;
+  }
+#endif
   int n = u_tessellation;
   int per_face = kVerticesPerQuad * n * n;
   int face = gl_VertexID / per_face;
@@ -87,7 +177,7 @@ void main() {
   ivec2 q = ivec2(quad % n, quad / n);
   int tri = j / 21;
   int r = j - 21 * tri;
-  int solid = gl_InstanceID;
+  int solid = u_solid;
   v_solid = solid;
   v_face = face;
   float h = 1.0 / float(n);
@@ -128,14 +218,8 @@ void main() {
     gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
     return;
   }
-  vec2 g = u_grow[solid * 6 + face];
-  vec2 d = sb - sa;
-  d = dot(d, d) > 0.0 ? normalize(d) : vec2(1.0, 0.0);  // a collapsed edge: a box around the point
-  vec2 across = vec2(-d.y, d.x);
-  float along_ext = box_support(g, d), across_ext = box_support(g, across);
+  vec2 p = grown_corner(sa, sb, u_grow[solid * 6 + face], corner);
   bool at_b = corner == 1 || corner == 2;
-  vec2 p = at_b ? sb + d * along_ext : sa - d * along_ext;
-  p += across * (corner >= 2 ? across_ext : -across_ext);
   vec3 X;
   vec2 bc;
   if (plane_point(p, wa, wb, wc, X, bc)) {  // the triangle's plane, extended to this corner

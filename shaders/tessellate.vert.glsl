@@ -1,7 +1,8 @@
 // tpps vertex program of the tessellate baseline, assembled as #version + the generated
-// solids (solid_point) + face_param.glsl + raster_clip.glsl + this file. No vertex buffer: instance = solid,
-// and gl_VertexID picks face (6), quad (N x N) and corner (two triangles per quad), so the
-// mesh a user would export is evaluated from the same GLSL M(u, v, w) as the ray methods.
+// solids (solid_point) + face_param.glsl + raster_clip.glsl + this file. No vertex buffer:
+// u_solid (raster_clip.glsl) is the solid, and gl_VertexID picks face (6), quad (N x N) and
+// corner (two triangles per quad), so the mesh a user would export is evaluated from the same
+// GLSL M(u, v, w) as the ray methods.
 
 uniform int u_tessellation;  // N: quads per face side (the camera: raster_clip.glsl)
 
@@ -20,8 +21,8 @@ void main() {
   int quad = k / 6;
   ivec2 grid = ivec2(quad % n, quad / n) + QUAD_CORNERS[k % 6];
   v_uvw = face_uvw(face, vec2(grid) / float(n));
-  v_solid = gl_InstanceID;
+  v_solid = u_solid;
   v_face = face;
-  v_world = solid_point(gl_InstanceID, v_uvw);
+  v_world = solid_point(u_solid, v_uvw);
   gl_Position = clip_of(v_world);
 }

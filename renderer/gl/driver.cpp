@@ -256,8 +256,9 @@ GLuint Driver::target_texture(int location, GLenum internal_format) {
     case GL_RGBA8: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, target_w_, target_h_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr); break;
     case GL_RGBA16F: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, target_w_, target_h_, 0, GL_RGBA, GL_HALF_FLOAT, nullptr); break;
     case GL_R32F: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_R32F, target_w_, target_h_, 0, GL_RED, GL_FLOAT, nullptr); break;
-    case GL_DEPTH_COMPONENT32F:
-      gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, target_w_, target_h_, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    case GL_DEPTH32F_STENCIL8:
+      gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH32F_STENCIL8, target_w_, target_h_, 0, GL_DEPTH_STENCIL,
+                     GL_FLOAT_32_UNSIGNED_INT_24_8_REV, nullptr);
       break;
     default: gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, target_w_, target_h_, 0, GL_RGBA, GL_FLOAT, nullptr); break;
   }
@@ -286,12 +287,12 @@ void Driver::attach_targets(const RenderPlan& plan) {
   bool changed = false;
   GLenum buffers[kTargets];
   for (int i = 0; i <= kTargets; ++i) {
-    const GLenum format = i < kTargets ? target_format(plan.outputs, i) : plan.rasterized ? GL_DEPTH_COMPONENT32F : 0;
+    const GLenum format = i < kTargets ? target_format(plan.outputs, i) : plan.rasterized ? GL_DEPTH32F_STENCIL8 : 0;
     if (i < kTargets) buffers[i] = format ? GL_COLOR_ATTACHMENT0 + i : GL_NONE;
     if (!format) continue;  // an attachment nobody draws into may stay: its draw buffer is GL_NONE
     const GLuint texture = target_texture(i < kTargets ? i : -1, format);
     if (attached_[i] == texture) continue;
-    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, i < kTargets ? GL_COLOR_ATTACHMENT0 + i : GL_DEPTH_ATTACHMENT,
+    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, i < kTargets ? GL_COLOR_ATTACHMENT0 + i : GL_DEPTH_STENCIL_ATTACHMENT,
                              GL_TEXTURE_2D, texture, 0);
     attached_[i] = texture;
     changed = true;
@@ -483,27 +484,39 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& s
                                        {true, true, true, true},     {true, false, false, false},
                                        {false, false, false, false}};
   gl_.Enable(GL_DEPTH_TEST);
+  gl_.Enable(GL_STENCIL_TEST);
   gl_.DepthMask(GL_TRUE);
   std::uint64_t gpu_ns = 0;
   GLint program = 0;
   gl_.GetIntegerv(GL_CURRENT_PROGRAM, &program);
   const GLint pass_loc = gl_.GetUniformLocation(static_cast<GLuint>(program), shader::kRasterPass);
+  const GLint solid_loc = gl_.GetUniformLocation(static_cast<GLuint>(program), "u_solid");
+  // One draw per solid, so the stencil can hold which solid is nearest: the entry pass writes
+  // s + 1 where solid s wins the depth test, and the exit pass draws solid s only there, so
+  // t_out is the exit of the solid hit (api.md), not the farthest surface of all.
+  const float far_depth[2] = {1.0f, 0.0f};
+  gl_.ClearBufferfi(GL_DEPTH_STENCIL, 0, far_depth[0], 0);
   for (int pass = 0; pass < 2 && !stop_requested(stop); ++pass) {
     if (pass_loc >= 0) gl_.Uniform1i(pass_loc, pass);  // which root a fragment keeps (raster-newton)
-    const float far_depth = pass == 0 ? 1.0f : 0.0f;
-    gl_.ClearBufferfv(GL_DEPTH, 0, &far_depth);
+    if (pass == 1) gl_.ClearBufferfv(GL_DEPTH, 0, &far_depth[1]);
     gl_.DepthFunc(pass == 0 ? GL_LESS : GL_GREATER);
+    gl_.StencilOp(GL_KEEP, GL_KEEP, pass == 0 ? GL_REPLACE : GL_KEEP);
     for (int i = 0; i < kTargets; ++i) {
       const bool* m = exit_pass[i];
       if (pass == 0) gl_.ColorMaski(i, i != 4, i != 4, i != 4, i != 4);
       else gl_.ColorMaski(i, m[0], m[1], m[2], m[3]);
     }
     gl_.QueryCounter(queries_[0], GL_TIMESTAMP);
-    gl_.DrawArraysInstanced(GL_TRIANGLES, 0, plan.vertex_count, plan.instances);
+    for (std::size_t s = 0; s < plan.solid_vertices.size(); ++s) {
+      gl_.StencilFunc(pass == 0 ? GL_ALWAYS : GL_EQUAL, static_cast<GLint>(s + 1), 0xff);
+      if (solid_loc >= 0) gl_.Uniform1i(solid_loc, static_cast<GLint>(s));
+      gl_.DrawArrays(GL_TRIANGLES, 0, plan.solid_vertices[s]);
+    }
     gl_.QueryCounter(queries_[1], GL_TIMESTAMP);
     gpu_ns += elapsed_ns(queries_);
   }
   for (int i = 0; i < kTargets; ++i) gl_.ColorMaski(i, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl_.Disable(GL_STENCIL_TEST);
   gl_.Disable(GL_DEPTH_TEST);
   if (const std::optional<bool> deadline = stop_requested(stop)) throw DrawCancelled(*deadline);
   return gpu_ns;

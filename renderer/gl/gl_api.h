@@ -39,7 +39,8 @@ class Platform;
   X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v) X(PFNGLQUERYCOUNTERPROC, QueryCounter)  \
   X(PFNGLDEPTHFUNCPROC, DepthFunc) X(PFNGLDEPTHMASKPROC, DepthMask)                          \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv) X(PFNGLCOLORMASKIPROC, ColorMaski)                \
-  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced) X(PFNGLFLUSHPROC, Flush)             \
+  X(PFNGLSTENCILFUNCPROC, StencilFunc) X(PFNGLSTENCILOPPROC, StencilOp)                      \
+  X(PFNGLCLEARBUFFERFIPROC, ClearBufferfi) X(PFNGLFLUSHPROC, Flush)                          \
   X(PFNGLUNIFORM1DVPROC, Uniform1dv) X(PFNGLUNIFORM2DVPROC, Uniform2dv)                      \
   X(PFNGLUNIFORM3DVPROC, Uniform3dv) X(PFNGLUNIFORM4DVPROC, Uniform4dv)                      \
   X(PFNGLGETPROGRAMBINARYPROC, GetProgramBinary) X(PFNGLPROGRAMBINARYPROC, ProgramBinary)    \

@@ -170,15 +170,16 @@ EmbreePeer::EmbreePeer(const Solid& solid, double relative_tolerance) : impl_(st
 
 EmbreePeer::~EmbreePeer() = default;
 
-bool EmbreePeer::first_hit(const Segment& s) const {
+std::optional<double> EmbreePeer::first_hit(const Segment& s) const {
   double ta, tb;
-  if (!impl_->clip(s, ta, tb) || tb < 0.0 || ta > 1.0) return false;
+  if (!impl_->clip(s, ta, tb) || tb < 0.0 || ta > 1.0) return std::nullopt;
   const double from = std::max(ta, 0.0), to = std::min(tb, 1.0);
   RTCRayHit rh = impl_->local_ray(s, from, to);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   rtcIntersect1(impl_->scene, &ctx, &rh);
-  return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return from + double(rh.ray.tfar);  // the local ray starts at t = from with direction Q − P (scaled)
 }
 
 PeerAnswer EmbreePeer::trace(const Segment& s) const {

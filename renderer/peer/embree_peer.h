@@ -12,6 +12,7 @@
 //   the same t (a crossing through a shared edge) count once, and the ray starts outside the
 //   box, so a segment that starts inside gets t_in = 0 by parity, not by a guess.
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -38,9 +39,10 @@ class EmbreePeer {
 
   /// Every inside-interval of `segment` (thread-safe).
   PeerAnswer trace(const Segment& segment) const;
-  /// Embree alone: first hit (rtcIntersect1, no filter, no refinement) along the segment;
-  /// true when there is one. For measuring Embree's raw speed on the same rays.
-  bool first_hit(const Segment& segment) const;
+  /// Embree alone: the first hit (rtcIntersect1, no filter, no refinement) along the segment,
+  /// its t on P→Q; none on a miss. For measuring Embree's raw speed (and the accuracy of its
+  /// float32 mesh hit) on the same rays.
+  std::optional<double> first_hit(const Segment& segment) const;
 
   const PeerMesh& mesh() const { return mesh_; }
   double mesh_seconds() const { return mesh_seconds_; }

@@ -69,7 +69,7 @@ SceneResult run_peer_scene(RenderDevice& device, const PeerScene& ps, const std:
   out.peer.trace_seconds = since(t0);
   t0 = Clock::now();
   long first = 0;
-  for (const Segment& s : rays) first += peer.first_hit(s);
+  for (const Segment& s : rays) first += peer.first_hit(s).has_value();
   out.peer.first_hit_seconds = since(t0);
   (void)first;
 

@@ -17,6 +17,10 @@ std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n) {
   std::vector<float> out;
   for (std::size_t s = 0; s < resolved.facts.size(); ++s) {
     const SolidFacts& f = resolved.facts[s];
+    if (resolved.solid_methods[s] == Method::Planes) {  // drawn as its exact hull: the margin only
+      for (int face = 0; face < 6; ++face) out.insert(out.end(), {float(margin_x), float(margin_y)});
+      continue;
+    }
     if (!f.face_curvature) throw InternalError("resolve_scene bounded no face curvature for raster-newton");
     // Per unit of world length: how far NDC x and y may move at most inside the bounds.
     double per_x = 1.0 / cam.extent_x, per_y = 1.0 / cam.extent_y;

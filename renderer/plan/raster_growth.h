@@ -19,6 +19,7 @@ inline constexpr double kGrowMarginPixels = 1.0;
 ///   ε·√(1 + s_x²)/(w·e_x), with w ≥ w_min = min over B's corners of (c − eye)·F and |s_x| ≤ the
 ///   largest |s_x| of B's corners (s_x is linear-fractional: extreme at a vertex). Orthographic:
 ///   ε/e_x. Plus kGrowMarginPixels, capped at 4 (beyond the screen). The same for y.
+///   A solid traced by the closed form (auto's planes, drawn as its hull's facets): the margin only.
 /// Throws UserError (camera, not_renderable) when some solid's bounds reach the plane of a
 /// perspective eye (w_min ≤ 0: the projection is unbounded there); newton handles that.
 std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n);

@@ -17,6 +17,10 @@ namespace tpps {
 
 namespace {
 
+// raster-newton's draw of a solid traced by the closed form: 21 vertices (a triangle grown on
+// its 3 edges) for each of the 56 triples of its 8 corners (hull_vertex, raster_newton.vert.glsl).
+constexpr int kHullVertices = 21 * 56;
+
 UniformValue floats(std::string name, int components, std::vector<float> values) {
   UniformValue u;
   u.name = std::move(name);
@@ -115,6 +119,8 @@ Program build_program(const std::vector<Solid>& solids, const std::vector<const 
                     "\"double\" is implemented for planes (the closed form); " + to_string(method) +
                         " evaluates the weight expressions, and GLSL has no fp64 sin, cos, exp or pow",
                     "not_renderable");
+  if (method == Method::RasterNewton && any_planes)  // drawn as hulls (raster_newton.vert.glsl)
+    for (Method m : solid_methods) f.hull_solids.push_back(m == Method::Planes);
   if (any_planes) {
     f.planes = true;
     f.fp64 = options.double_precision;
@@ -206,7 +212,6 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
                                   " KiB); simplify them", "not_renderable");
   plan.vertex_source = vertex_program(solids, method, prog.features, stop);
   plan.rasterized = method_info(method).rasterized;
-  plan.instances = plan.rasterized ? static_cast<int>(solids.size()) : 1;
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
   plan.frame_origin = prog.origin;
   plan.frame_scale = prog.scale;
@@ -293,7 +298,9 @@ RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl
   if (plan.rasterized) {
     const int n = tessellation_for(method, scene.method_options);
     u.push_back(ints("u_tessellation", 1, {n}));
-    plan.vertex_count = 6 * method_info(method).vertices_per_quad * n * n;  // 6 faces x N² quads
+    for (Method m : resolved.solid_methods)  // 6 faces x N² quads, or a hull's 56 corner triples
+      plan.solid_vertices.push_back(m == Method::Planes ? kHullVertices
+                                                        : 6 * method_info(method).vertices_per_quad * n * n);
     if (method == Method::RasterNewton) u.push_back(floats("u_grow", 2, raster_growth_ndc(resolved, n)));
   }
   return plan;

@@ -60,10 +60,10 @@ struct RenderPlan {
   int tile_size = 256;
   Method method = Method::NewtonFd;
   /// Ray methods draw their footprint polygon (or one full-viewport triangle) per tile; a
-  /// rasterized method (tessellate) draws `vertex_count` vertices for each of `instances`
-  /// solids, in two depth passes.
+  /// rasterized method (tessellate, raster-newton) draws each solid s with `solid_vertices[s]`
+  /// vertices (uniform u_solid = s), in two depth passes (renderer/gl/driver.cpp).
   bool rasterized = false;
-  int vertex_count = 3, instances = 1;
+  std::vector<int> solid_vertices;
   /// Camera images of ray methods with bounds (or planes): only pixels inside it can meet a
   /// solid; the rest is cleared to the miss values (what main.glsl writes there). Unset: the
   /// whole image (intersect mode, newton-fd, an eye at a solid's bounds).

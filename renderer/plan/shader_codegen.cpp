@@ -145,6 +145,12 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
       out += std::string(i ? ", " : "") + (features.curved[i] ? "true" : "false");
     out += ");\n\n";
   }
+  if (!features.hull_solids.empty()) {
+    out += "// raster-newton: solids drawn as their hull and traced by the closed form (planes).\n#define RASTER_HULLS\n";
+    out += "const bool SOLID_HULL[" + ns + "] = bool[](";
+    for (std::size_t i = 0; i < solids.size(); ++i) out += std::string(i ? ", " : "") + flag(features.hull_solids[i]);
+    out += ");\n\n";
+  }
   if (features.planes) {
     std::size_t total = 0;
     std::string starts = "0";
@@ -227,8 +233,11 @@ std::string assemble_fragment_program(const std::vector<Solid>& solids, Method m
                         "\n" + generate_solids_glsl(solids, features, stop) +
                         shader_file("face_param.glsl") + "\n" + shader_file("pixel_ray.glsl") + "\n" +
                         shader_file("color_output.glsl") + "\n";
-  if (features.solid_methods.empty()) {
+  if (features.solid_methods.empty() || method_info(method).rasterized) {
     for (const std::string& include : method_info(method).shader_includes) program += shader_file(include) + "\n";
+    if (!features.hull_solids.empty())  // the closed form for the hull solids, renamed
+      program += "#define method_intersect planes_intersect\n#define method_normal planes_normal\n" +
+                 shader_file(method_file(Method::Planes)) + "\n#undef method_intersect\n#undef method_normal\n\n";
     program += shader_file(method_file(method)) + "\n";
   } else {
     program += per_solid_methods(features.solid_methods);

@@ -40,6 +40,10 @@ struct ShaderFeatures {
   /// each method's solids (SOLID_GROUPS) and method_normal dispatches on SOLID_METHOD[s].
   /// Empty: one method.
   std::vector<Method> solid_methods;
+  /// raster-newton only: per solid, whether it is drawn as its hull and traced by the closed
+  /// form (auto's choice for a certified convex faceted solid beside a curved one): SOLID_HULL[]
+  /// and RASTER_HULLS in both stages, and method_planes.glsl as planes_intersect. Empty: none.
+  std::vector<bool> hull_solids;
 };
 
 /// The generated part of a program: one function per solid, dispatch, counts.

@@ -26,18 +26,24 @@ SolidFacts facts_at(const std::string& path, const Solid& solid, bool with_face_
 
 bool method_reads_face_bounds(Method method) { return method == Method::Newton || method == Method::March; }
 
-bool raster_newton_fits(const Scene& scene, const std::vector<Bounds>& bounds, const ResolvedCamera& cam) {
-  if (scene.solids.size() != 1 || scene.image.samples != 1) return false;
+bool raster_newton_fits(const Scene& scene, const std::vector<SolidFacts>& facts, const ResolvedCamera& cam) {
+  if (scene.image.samples != 1) return false;
   // Its triangles within the limit (method_options.tessellation is checked against the method
   // asked for, which is auto), and a curvature bound that holds everywhere: weights with kinks
   // (abs, min, max, sign) bend where their second derivatives do not say (face_curvature.h).
-  if (rasterized_triangles(Method::RasterNewton, scene.method_options, 1) > kMaxTessellationTriangles) return false;
-  for (const expr::NodePtr& weight : scene.solids[0].weights)
-    if (expr::has_kinks(*weight)) return false;
+  // The certified convex faceted solids are drawn as their hulls and clipped by planes.
+  std::size_t curved = 0;
+  for (std::size_t i = 0; i < scene.solids.size(); ++i) {
+    if (facts[i].faces.convex_faceted) continue;
+    ++curved;
+    for (const expr::NodePtr& weight : scene.solids[i].weights)
+      if (expr::has_kinks(*weight)) return false;
+  }
+  if (rasterized_triangles(Method::RasterNewton, scene.method_options, curved) > kMaxTessellationTriangles) return false;
   constexpr double kMargin = 1e-3;  // of the far distance: the bounds clear both ends of every pixel ray
   const bool ortho = cam.projection == Projection::Orthographic;
-  for (const Bounds& b : bounds)
-    for (const glm::dvec3& c : b.corners()) {
+  for (const SolidFacts& f : facts)
+    for (const glm::dvec3& c : f.bounds.corners()) {
       const double w = glm::dot(c - cam.eye, cam.forward);
       // Pixel rays end on the far sphere around the eye (perspective) or the far plane (orthographic).
       const double reach = ortho ? w : glm::length(c - cam.eye);
@@ -60,17 +66,27 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
     bounds.push_back(r.facts.back().bounds);
   }
   r.camera = resolve_camera(scene, bounds);
-  // auto: planes when every solid is certified convex faceted; raster-newton for one curved
-  // solid that lies wholly between the eye and the far plane (raster_newton_fits) when its
-  // face curvature is bounded; else per solid, the closed form for what is certified convex
-  // faceted and newton for the rest, in one program (the scene's method is then newton: tiles,
-  // ENDS_MAY_BE_INSIDE).
-  if (asked == Method::Auto && !all_convex_faceted && raster_newton_fits(scene, bounds, r.camera)) {
-    const std::array<double, 6> k = face_curvature_bounds(scene.solids[0], stop);
-    if (std::all_of(k.begin(), k.end(), [](double x) { return std::isfinite(x); })) {
+  // auto: planes when every solid is certified convex faceted; raster-newton when the solids
+  // lie wholly between the eye and the far plane (raster_newton_fits) and the face curvature of
+  // each curved one is bounded (the certified convex faceted ones are then drawn as their hulls
+  // and clipped by planes, in the same program); else per solid, the closed form for what is
+  // certified convex faceted and newton for the rest, in one program (the scene's method is
+  // then newton: tiles, ENDS_MAY_BE_INSIDE).
+  if (asked == Method::Auto && !all_convex_faceted && raster_newton_fits(scene, r.facts, r.camera)) {
+    std::vector<std::array<double, 6>> curvature;
+    bool bounded = true;
+    for (std::size_t i = 0; i < scene.solids.size() && bounded; ++i) {
+      curvature.push_back(r.facts[i].faces.convex_faceted ? std::array<double, 6>{}
+                                                          : face_curvature_bounds(scene.solids[i], stop));
+      bounded = std::all_of(curvature.back().begin(), curvature.back().end(), [](double x) { return std::isfinite(x); });
+    }
+    if (bounded) {
       r.method = Method::RasterNewton;
-      r.solid_methods = {Method::RasterNewton};
-      r.facts[0].face_curvature = k;
+      for (std::size_t i = 0; i < scene.solids.size(); ++i) {
+        const bool hull = r.facts[i].faces.convex_faceted;
+        r.solid_methods.push_back(hull ? Method::Planes : Method::RasterNewton);
+        if (!hull) r.facts[i].face_curvature = curvature[i];
+      }
     }
   }
   if (r.solid_methods.empty()) {
@@ -86,7 +102,8 @@ ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {
         r.facts[i] = facts_at("solids[" + std::to_string(i) + "]", scene.solids[i], true, stop);
   if (r.method == Method::RasterNewton)  // how far its coarse tessellation must grow
     for (std::size_t i = 0; i < scene.solids.size(); ++i)
-      if (!r.facts[i].face_curvature) r.facts[i].face_curvature = face_curvature_bounds(scene.solids[i], stop);
+      if (!r.facts[i].face_curvature && r.solid_methods[i] == Method::RasterNewton)
+        r.facts[i].face_curvature = face_curvature_bounds(scene.solids[i], stop);
   r.scene = std::move(scene);
   return r;
 }

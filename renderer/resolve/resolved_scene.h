@@ -17,23 +17,23 @@ struct ResolvedScene {
   Scene scene;                     // as parsed (scene.method is what was asked for)
   std::vector<SolidFacts> facts;   // per solid, in scene.solids order
   /// What runs: the request's method, or what auto chose — planes when every solid is
-  /// certified convex faceted; raster-newton for a single curved solid in front of the eye
-  /// and before the far plane (raster_newton_fits); else newton (and then planes for the
-  /// solids that are certified convex faceted).
+  /// certified convex faceted; raster-newton when the solids lie in front of the eye and before
+  /// the far plane (raster_newton_fits), with the certified convex faceted ones drawn as their
+  /// hulls and clipped by planes (solid_methods says Planes for them); else newton (and then
+  /// planes for the solids that are certified convex faceted).
   Method method = Method::Auto;
   std::vector<Method> solid_methods;  // per solid: what traces it (answers list it)
   ResolvedCamera camera;
 };
 
-/// Whether auto may render `scene` with raster-newton: one solid without kinks in its weights
-/// (abs, min, max, sign: its growth bound holds only between them), its triangles within
-/// kMaxTessellationTriangles, one sample per pixel, and
-/// every corner of its bounds strictly in front of the eye's plane and nearer than the far
-/// end of the pixel rays (the far sphere, or plane when orthographic; so no pixel
-/// ray starts or ends inside it: raster-newton finds surfaces, not segment ends). With
-/// several solids raster-newton's t_out is the farthest surface of all, not the exit of the
-/// solid hit (api.md), so auto keeps newton there.
-bool raster_newton_fits(const Scene& scene, const std::vector<Bounds>& bounds, const ResolvedCamera& camera);
+/// Whether auto may render `scene` (its solids' `facts`) with raster-newton: one sample per
+/// pixel; the solids that are not certified convex faceted (those raster-newton polishes)
+/// without kinks in their weights (abs, min, max, sign: its growth bound holds only between
+/// them) and their triangles within kMaxTessellationTriangles; and every corner of every
+/// solid's bounds strictly in front of the eye's plane and nearer than the far end of the pixel
+/// rays (the far sphere, or plane when orthographic; so no pixel ray starts or ends inside a
+/// solid: raster-newton finds surfaces, not segment ends).
+bool raster_newton_fits(const Scene& scene, const std::vector<SolidFacts>& facts, const ResolvedCamera& camera);
 
 /// An intersect request, resolved.
 struct ResolvedIntersect {
@@ -43,8 +43,8 @@ struct ResolvedIntersect {
 };
 
 /// Resolves `scene`: samples each solid once (memoized by content), chooses the method per
-/// solid (auto: `planes` for a certified convex faceted solid, raster-newton for a single
-/// curved one that fits, else `newton` for the others, one program for all) and the camera. Polls `stop` (gl::DrawCancelled).
+/// solid (auto: `planes` for a certified convex faceted solid, raster-newton for the curved
+/// ones when the scene fits, else `newton` for them, one program for all) and the camera. Polls `stop` (gl::DrawCancelled).
 ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop = {});
 
 /// The same for `tpps intersect` / POST /v1/intersect, where every interval counts: auto picks

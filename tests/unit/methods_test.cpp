@@ -100,8 +100,9 @@ TEST(Methods, AutoPicksPlanesForFacetedAndRasterNewtonForOneCurvedSolid) {
 
 TEST(Methods, AutoKeepsNewtonWhereRasterNewtonDoesNotFit) {
   // raster-newton finds surfaces, not segment ends: a pixel ray that may start or end inside
-  // the solid (eye in the bounds, far plane through them), several samples per pixel, or
-  // several solids (its t_out is the farthest surface of all) keep newton.
+  // a solid (eye in the bounds, far plane through them), several samples per pixel, a kinked
+  // weight or too many triangles keep newton. A faceted solid beside the curved one is drawn
+  // as its hull (planes) in the same program, unless it reaches the eye.
   Scene scene;
   scene.solids = {parse_solid(annulus(), "s", 0)};
   scene.camera.radius = 8.0;
@@ -125,9 +126,18 @@ TEST(Methods, AutoKeepsNewtonWhereRasterNewtonDoesNotFit) {
   EXPECT_EQ(resolve_scene(antialiased).method, Method::Newton);
   Scene two = scene;
   two.solids.push_back(parse_solid(paper_solid(), "s", 1));
+  two.camera.radius = 40.0;  // both in front of the eye
   const ResolvedScene mixed = resolve_scene(two);
-  EXPECT_EQ(mixed.method, Method::Newton);
-  EXPECT_EQ(mixed.solid_methods, (std::vector<Method>{Method::Newton, Method::Planes}));
+  EXPECT_EQ(mixed.method, Method::RasterNewton);
+  EXPECT_EQ(mixed.solid_methods, (std::vector<Method>{Method::RasterNewton, Method::Planes}));
+  EXPECT_FALSE(mixed.facts[1].face_curvature);  // not polished: no growth bound needed
+  Scene two_near = two;  // the faceted one around the eye
+  two_near.camera.has_eye = true;
+  two_near.camera.eye = 0.5 * (mixed.facts[1].bounds.lo + mixed.facts[1].bounds.hi);
+  two_near.camera.target = 0.5 * (fits.facts[0].bounds.lo + fits.facts[0].bounds.hi);
+  const ResolvedScene near_mixed = resolve_scene(two_near);
+  EXPECT_EQ(near_mixed.method, Method::Newton);
+  EXPECT_EQ(near_mixed.solid_methods, (std::vector<Method>{Method::Newton, Method::Planes}));
   json kinked = annulus();  // a kink: the growth bound holds only between kinks
   kinked["weights"]["Z"] = "w*(1+0.1*abs(u-0.5))";
   Scene with_kink = scene;

@@ -1,5 +1,7 @@
-// auto chooses per solid (issue 13): planes for a certified convex faceted solid, newton for a
-// curved one, in one program that dispatches on the solid; answers list what traced each one.
+// auto chooses per solid (issue 13): planes for a certified convex faceted solid, and for a
+// curved one raster-newton (the faceted one then drawn as its hull in the same rasterized
+// program) or, where that does not fit, newton in one ray program that dispatches on the
+// solid; answers list what traced each one.
 #include <gtest/gtest.h>
 
 #include "tests/unit/test_device.h"
@@ -25,10 +27,10 @@ json cylinder_sector() {
           {"weights", {{"X", "v*cos(u*pi/2)"}, {"Y", "v*sin(u*pi/2)"}, {"Z", "w"}}}};
 }
 
-json scene(const std::string& method, double dx = 0.0) {
+json scene(const std::string& method, double dx = 0.0, int samples = 1) {
   return {{"solids", {tetrahedron(dx), cylinder_sector()}},
           {"camera", {{"orbit", {{"theta", 0.9}, {"phi", 1.0}, {"radius", 12}}}}},
-          {"image", {{"width", 96}, {"height", 72}}},
+          {"image", {{"width", 96}, {"height", 72}, {"samples", samples}}},
           {"method", method}};
 }
 
@@ -48,7 +50,7 @@ int differing(const Frame& a, const Frame& b, double relative) {
 }
 
 TEST(PerSolidAuto, PlanesForTheFacetedSolidNewtonForTheCurvedOne) {
-  const ResolvedScene r = resolve_scene(parse_scene(scene("auto")));
+  const ResolvedScene r = resolve_scene(parse_scene(scene("auto", 0.0, 4)));  // 4 samples: no raster-newton
   EXPECT_EQ(r.method, Method::Newton);
   ASSERT_EQ(r.solid_methods.size(), 2u);
   EXPECT_EQ(r.solid_methods[0], Method::Planes);
@@ -62,6 +64,22 @@ TEST(PerSolidAuto, PlanesForTheFacetedSolidNewtonForTheCurvedOne) {
   const ResolvedScene n = resolve_scene(parse_scene(scene("newton")));
   EXPECT_EQ(n.solid_methods, (std::vector<Method>{Method::Newton, Method::Newton}));
   EXPECT_EQ(plan_render(n, kOutColor8).fragment_source.find("SOLID_METHOD"), std::string::npos);
+}
+
+TEST(PerSolidAuto, RasterNewtonForTheCurvedOneAndTheFacetedOneAsItsHull) {
+  const ResolvedScene r = resolve_scene(parse_scene(scene("auto")));
+  EXPECT_EQ(r.method, Method::RasterNewton);
+  EXPECT_EQ(r.solid_methods, (std::vector<Method>{Method::Planes, Method::RasterNewton}));
+  const RenderPlan plan = plan_render(r, kOutColor8);
+  EXPECT_NE(plan.fragment_source.find("planes_intersect"), std::string::npos);
+  EXPECT_NE(plan.fragment_source.find("const bool SOLID_HULL[2] = bool[](true, false)"), std::string::npos);
+  EXPECT_EQ(plan.fragment_source.find("newton_intersect"), std::string::npos);
+  EXPECT_NE(plan.vertex_source.find("hull_vertex"), std::string::npos);
+  EXPECT_EQ(plan.solid_vertices[0], 21 * 56);  // the hull: every corner triple, grown
+  // raster-newton asked for: every solid polished, no hull, no planes.
+  const RenderPlan asked = plan_render(resolve_scene(parse_scene(scene("raster-newton"))), kOutColor8);
+  EXPECT_EQ(asked.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
+  EXPECT_EQ(asked.solid_vertices[0], asked.solid_vertices[1]);
 }
 
 TEST(PerSolidAuto, TheMixedProgramDrawsWhatNewtonDraws) {
@@ -79,10 +97,10 @@ TEST(PerSolidAuto, TheMixedProgramDrawsWhatNewtonDraws) {
 
 TEST(PerSolidAuto, AnswersListWhatTracedEachSolid) {
   const RenderOutput out = render_scene(device(), parse_scene(scene("auto")));
-  EXPECT_EQ(out.solid_methods, (std::vector<Method>{Method::Planes, Method::Newton}));
+  EXPECT_EQ(out.solid_methods, (std::vector<Method>{Method::Planes, Method::RasterNewton}));
   const json stats = stats_json(out);
-  EXPECT_EQ(stats["solid_methods"], json({"planes", "newton"}));
-  EXPECT_EQ(stats["method"], "newton");
+  EXPECT_EQ(stats["solid_methods"], json({"planes", "raster-newton"}));
+  EXPECT_EQ(stats["method"], "raster-newton");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // depth matches the CPU reference on the curved examples to 1e-6 with no hole and no
 // spurious pixel; without the growth holes appear (so the zero is not a test that cannot
 // fail); it draws camera images only.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -179,6 +180,37 @@ TEST(RasterNewton, WithoutGrowthHolesAppear) {
     EXPECT_GT(holes, 0);
     EXPECT_EQ(spurious, 0);
   }
+}
+
+TEST(RasterNewton, AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes) {
+  // Scenes of curved and faceted solids: auto runs raster-newton for the curved ones and draws
+  // each certified convex faceted one as its hull, clipped by planes, in one program. Every
+  // pixel must match the reference (t_in and t_out, the exit of the solid hit: the driver's
+  // stencil keeps the exit pass to it), including a view where solids cover one another.
+  nlohmann::json behind = example("curved-and-faceted");
+  behind["camera"] = {{"eye", {4.0, -0.5, 9.0}}, {"target", {1.0, 1.0, 0.5}}};  // the tetrahedron before the cylinder
+  for (auto [name, scene_json] : {std::pair{"curved-and-faceted", example("curved-and-faceted")},
+                                  std::pair{"multi-solid", example("multi-solid")}, std::pair{"behind", behind}})
+    for (auto [w, h] : {std::pair{160, 120}, std::pair{400, 300}}) {
+      SCOPED_TRACE(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h));
+      nlohmann::json sj = scene_json;
+      sj["image"]["width"] = w;
+      sj["image"]["height"] = h;
+      const Scene scene = parse_scene(sj);
+      const ResolvedScene resolved = resolve_scene(scene);
+      ASSERT_EQ(resolved.method, Method::RasterNewton);
+      EXPECT_EQ(std::count(resolved.solid_methods.begin(), resolved.solid_methods.end(), Method::Planes),
+                std::string(name) == "multi-solid" ? 2 : 4);
+      const CurvedAccuracy r = run_curved_accuracy(device(), scene, Method::Auto);
+      const CurvedAccuracy newton = run_curved_accuracy(device(), scene, Method::Newton);
+      std::printf("%s %dx%d: holes %ld spurious %ld off %ld max |dt| %.3g of %ld hits; newton %ld %ld %ld %.3g\n", name,
+                  w, h, r.holes, r.spurious, r.depth_off, r.t_error.max, r.hits_reference, newton.holes,
+                  newton.spurious, newton.depth_off, newton.t_error.max);
+      EXPECT_GT(r.hits_reference, r.pixels / 20);
+      EXPECT_EQ(r.holes, 0);
+      EXPECT_EQ(r.depth_off, 0);  // |Δt|·|Q−P| within the tolerance of compare.h (float32 on both paths)
+      EXPECT_LE(r.spurious, newton.spurious);
+    }
 }
 
 TEST(RasterNewton, CameraImagesOnly) {

@@ -56,13 +56,22 @@ json scene_of(json solids, const std::string& method, const std::string& format 
 
 TEST(ResolveOnce, RenderSamplesEachSolidOnce) {
   json request = scene_of({tetrahedron(), tetrahedron(), cylinder_sector()}, "auto");
+  request["image"]["samples"] = 4;  // antialiased: newton for the curved solid, planes for the others
   RenderOutput out;
   const SamplingCounts c = counted([&] { out = render_scene(device(), parse_scene(request)); });
-  EXPECT_EQ(out.method, Method::Newton);  // one curved solid: newton for it, planes for the others
+  EXPECT_EQ(out.method, Method::Newton);
   EXPECT_EQ(out.solid_methods, (std::vector<Method>{Method::Planes, Method::Planes, Method::Newton}));
   EXPECT_EQ(c.bounds, 3u);
   EXPECT_EQ(c.faces, 3u);
   EXPECT_EQ(c.face_bounds, 1u);  // newton reads per-face boxes; planes does not
+  // One sample: raster-newton for the curved solid, the others as hulls; no face boxes at all.
+  json raster = request;
+  raster["image"].erase("samples");
+  raster["solids"][2]["weights"]["Z"] = "w*1.0";  // another solid: sampled afresh
+  const SamplingCounts r = counted([&] { out = render_scene(device(), parse_scene(raster)); });
+  EXPECT_EQ(out.method, Method::RasterNewton);
+  EXPECT_EQ(out.solid_methods, (std::vector<Method>{Method::Planes, Method::Planes, Method::RasterNewton}));
+  EXPECT_EQ(r.face_bounds, 0u);
   // The same solids from another camera: nothing is sampled again.
   request["camera"] = {{"orbit", {{"theta", 2.0}, {"phi", 0.7}}}};
   const SamplingCounts again = counted([&] { render_scene(device(), parse_scene(request)); });
