@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
     }
     const bool want_embree = only_methods.empty() ||
                              std::find(only_methods.begin(), only_methods.end(), "embree") != only_methods.end();
-    if (!faceted && want_embree)
+    if (!faceted && want_embree && base["solids"].size() == 1)  // the peer meshes one solid
       for (json& row : tpps::bench::embree_rows(base, name, sizes, repeats, embree_threads, quick, no_accuracy, accuracy_w,
                                                 accuracy_h))
         rows.push_back(std::move(row));

@@ -50,8 +50,8 @@ def speed_vs_accuracy(rows, out_path):
                 ax.plot([p[0] for p in line], [p[1] for p in line], color=color, ls=":", marker="o", ms=4,
                         label=f"{name} sweep: {sweep}")
                 for x, y, r in pts:
-                    value = {"delta": r["delta"], "tessellation": r.get("tessellation"),
-                             "tolerance": r.get("chord_tolerance")}.get(sweep, r["max_iterations"])
+                    value = {"delta": r.get("delta"), "tessellation": r.get("tessellation"),
+                             "tolerance": r.get("chord_tolerance")}.get(sweep, r.get("max_iterations"))
                     ax.annotate(f"{'N' if sweep == 'tessellation' else sweep}={value}", (x, y),
                                 fontsize=7, xytext=(3, 3), textcoords="offset points")
         ax.set_xscale("log")

@@ -11,7 +11,6 @@
 
 in vec3 v_world;
 in vec2 v_xy;
-flat in int v_solid;
 flat in int v_face;
 flat in int v_collapsed;  // raster_newton.vert.glsl: 1 where the face collapses (a failed polish searches)
 
@@ -19,6 +18,10 @@ const int kPolishIterations = 16;  // a seed within the chord error converges in
 const float kGrazing = 0.25;        // |cos| of ray and normal below which the face may hold a second root near
 
 uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthest (GL_GREATER)
+// The solid this draw rasterizes (the vertex stage's v_solid): a uniform, so the dispatch on it
+// (solid_eval's switch, SOLID_HULL) is uniform; llvmpipe runs every side of a branch on a
+// varying it cannot prove uniform.
+uniform int u_solid;
 
 // newton's search on this fragment's face: its five seeds over the bounds span, each capped
 // like the polish. An accepted root replaces (root, n) when none was `found` yet or when it is
@@ -26,9 +29,9 @@ uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthe
 bool search_face(vec3 P, vec3 D, vec2 span, bool found, inout vec3 root, inout vec3 n, inout int iterations) {
   for (int k = 0; k < 5; ++k) {
     vec3 r2, n2, inward2;
-    if (!newton_face_steps(v_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
+    if (!newton_face_steps(u_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
                            r2, n2, inward2, iterations) ||
-        !accept_root(v_solid, v_face, P, D, r2))
+        !accept_root(u_solid, v_face, P, D, r2))
       continue;
     if (!found || (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z)) {
       root = r2;
@@ -39,33 +42,35 @@ bool search_face(vec3 P, vec3 D, vec2 span, bool found, inout vec3 root, inout v
   return found;
 }
 
-// The outputs of a fragment of solid v_solid whose ray meets it at t (Lambert shading with `normal`).
-void write_fragment(vec3 D, float t, vec3 normal, vec3 uvw, int face, int iterations) {
-  gl_FragDepth = t;
+// The outputs of a fragment of solid u_solid whose ray enters it at t_in (Lambert shading with
+// `normal`) and leaves at t_out. The exit pass overwrites the exit channels of what the entry
+// pass wrote for a polished solid (its t_out is t_in there); a hull solid is drawn in the entry
+// pass only and writes its exit here.
+void write_fragment(vec3 D, float t_in, float t_out, vec3 normal, vec3 uvw_in, int face_in, vec3 uvw_out,
+                    int face_out, int iterations) {
+  gl_FragDepth = u_raster_pass == 1 ? t_out : t_in;
   float lambert = max(dot(normal, -u_light_dir), 0.0);
-  out_color = color_output(vec4(solid_color(v_solid) * (0.15 + 0.85 * lambert), 1.0));
+  out_color = color_output(vec4(solid_color(u_solid) * (0.15 + 0.85 * lambert), 1.0));
   if (WRITE_DATA) {
-    out_depth = vec4(t * length(D) * u_length_unit, t, t, float(v_solid));  // .z (t_out) from the second pass
+    out_depth = vec4(t_in * length(D) * u_length_unit, t_in, t_out, float(u_solid));
     out_normal = vec4(normal, float(iterations));
-    out_entry = vec4(uvw, float(face));
-    out_exit = vec4(uvw, float(face));
+    out_entry = vec4(uvw_in, float(face_in));
+    out_exit = vec4(uvw_out, float(face_out));
   }
   if (WRITE_INTERVALS) {
-    out_more0 = vec4(t, -1.0, -1.0, -1.0);  // .x (out1) from the second pass
+    out_more0 = vec4(t_out, -1.0, -1.0, -1.0);
     out_more1 = vec4(-1.0, -1.0, -1.0, 1.0);
   }
 }
 
 #ifdef RASTER_HULLS
-// A fragment of a hull facet: the closed form's clip of the pixel's ray against the solid's
-// planes gives the entry (pass 0) or the exit (pass 1) of the whole solid, whichever facet
+// A fragment of a hull facet (entry pass only): the closed form's clip of the pixel's ray
+// against the solid's planes gives the entry and the exit of the whole solid, whichever facet
 // the fragment belongs to; a ray that misses the polytope is discarded.
 void hull_fragment(vec3 P, vec3 Q) {
-  Hit h = planes_intersect(v_solid, P, Q, vec2(0.0, 1.0));
+  Hit h = planes_intersect(u_solid, P, Q, vec2(0.0, 1.0));
   if (!h.hit) discard;
-  bool exit_pass = u_raster_pass == 1;
-  write_fragment(Q - P, exit_pass ? h.t_out : h.t_in, h.normal, exit_pass ? h.uvw_out : h.uvw_in,
-                 exit_pass ? h.face_out : h.face_in, h.iterations);
+  write_fragment(Q - P, h.t_in, h.t_out, h.normal, h.uvw_in, h.face_in, h.uvw_out, h.face_out, h.iterations);
 }
 #endif
 
@@ -73,7 +78,7 @@ void main() {
   vec3 P, Q;
   fragment_segment(vec2(0.5), P, Q);
 #ifdef RASTER_HULLS
-  if (SOLID_HULL[v_solid]) {
+  if (SOLID_HULL[u_solid]) {
     hull_fragment(P, Q);
     return;
   }
@@ -83,13 +88,13 @@ void main() {
   vec3 seed = vec3(v_xy, dot(v_world - P, D) / dot(D, D));
   vec3 root, n, inward;
   vec2 span;
-  bool found = newton_face_steps(v_solid, v_face, P, D, seed, true, min(u_max_iterations, kPolishIterations), root, n,
+  bool found = newton_face_steps(u_solid, v_face, P, D, seed, true, min(u_max_iterations, kPolishIterations), root, n,
                                  inward, iterations) &&
-               accept_root(v_solid, v_face, P, D, root);
+               accept_root(u_solid, v_face, P, D, root);
   // A failed polish over a triangle where the face collapses (a pole, an apex: the Jacobian
   // near the seed is nearly singular and Newton leaves the face): newton's search on this face
   // (its five seeds over the bounds span) decides, as for newton itself.
-  if (!found && v_collapsed != 0 && solid_span(v_solid, P, Q, span)) {
+  if (!found && v_collapsed != 0 && solid_span(u_solid, P, Q, span)) {
     found = search_face(P, D, span, found, root, n, iterations);
   }
   if (!found) discard;
@@ -97,10 +102,11 @@ void main() {
   // chord triangle, whose plane seeds only one of them: a grazing root sends the fragment to
   // newton's search on this face (its five seeds over the bounds span, each capped like the
   // polish), and the pass keeps the nearest or the farthest root found.
-  if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(v_solid, P, Q, span)) {
+  if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(u_solid, P, Q, span)) {
     search_face(P, D, span, true, root, n, iterations);
   }
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
   if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it
-  write_fragment(D, root.z, normal, face_uvw(v_face, root.xy), v_face, iterations);
+  vec3 uvw = face_uvw(v_face, root.xy);
+  write_fragment(D, root.z, root.z, normal, uvw, v_face, uvw, v_face, iterations);
 }

@@ -1,6 +1,6 @@
 // tpps vertex program of raster-newton, assembled as #version + the generated solids
-// (solid_point) + face_param.glsl + raster_clip.glsl + this file. Like tessellate.vert.glsl there is no vertex
-// buffer: instance = solid, gl_VertexID picks face (6), quad (N x N), one of the quad's two
+// (solid_point) + face_param.glsl + raster_clip.glsl + this file. Like tessellate.vert.glsl there
+// is no vertex buffer: u_solid is the solid, gl_VertexID picks face (6), quad (N x N), one of the quad's two
 // chord triangles and one of that triangle's 21 vertices: the triangle itself (3), then one
 // rectangle (two triangles, 6) per edge, which grows the triangle so that the tessellation
 // covers every pixel whose ray meets the face (api.md, "raster-newton"):
@@ -19,7 +19,6 @@
 
 uniform int u_tessellation;  // N: quads per face side (the camera and u_solid: raster_clip.glsl)
 uniform vec2 u_grow[NUM_SOLIDS * 6];  // per solid and face: how far to grow, NDC x and y
-uniform int u_raster_pass;  // 0: the nearest surface (entry), 1: the farthest (exit)
 
 out vec3 v_world;  // a point of the chord triangle's plane, interpolated: gives the seed's t
 out vec2 v_xy;     // the face parameters (x, y) there (extrapolated): the seed's (x, y)
@@ -64,10 +63,6 @@ bool plane_point(vec2 s, vec3 A, vec3 B, vec3 C, out vec3 X, out vec2 bc) {
   return all(lessThan(abs(bc), vec2(3.0)));
 }
 
-// Quad q of a face has an edge far shorter than its longest while the quad itself keeps an
-// area: the face's parametrization collapses there (a pole, an apex), where Newton's polish
-// from a seed near the collapse may leave the face. A face collapsed as a whole (an edge of
-// the solid, e.g. a cylinder's axis) has no area and no root: its fragments need no search.
 // Corner `corner` (0..3, RECT_CORNERS) of the rectangle that grows the screen edge sa-sb by the
 // box g: the edge extended by g's support along it, and widened by it across.
 vec2 grown_corner(vec2 sa, vec2 sb, vec2 g, int corner) {
@@ -80,8 +75,6 @@ vec2 grown_corner(vec2 sa, vec2 sb, vec2 g, int corner) {
 }
 
 #ifdef RASTER_HULLS
-const int kHullTriangles = 56;  // every triple of the 8 corners: C(8, 3)
-
 // The `index`-th triple i < j < k of the corners 0..7.
 ivec3 corner_triple(int index) {
   int c = 0;
@@ -94,14 +87,19 @@ ivec3 corner_triple(int index) {
 
 // A solid traced by the closed form (planes) is certified convex faceted: its face planes
 // bound exactly the convex hull of its 8 corner images (renderer/geometry/face_planes.cpp), so
-// a pixel's ray meets it iff it meets a facet of that hull that faces the eye (entry, pass 0) or
-// faces away (exit, pass 1). Vertex `index` (21 per triple, as for a chord triangle) draws the
-// triangle of a corner triple when all corners lie on one side of its plane (a hull facet,
-// within a tolerance that only ever adds triangles), the first of coincident corners standing
-// for them all, grown on every edge by u_grow (one pixel: the facets are exact). The fragment
-// stage clips the pixel's ray against the planes (planes_intersect).
+// a pixel's ray meets it iff it meets a facet of that hull that faces the eye. Such a solid is
+// drawn in the entry pass only (its fragments write the exit too). Vertex `index` (21 per
+// triple, as for a chord triangle) draws the triangle of corner triple (i, j, k) when
+//   - all corners lie on one side of its plane (a hull facet) and it faces the eye (or is
+//     edge-on), within tolerances that only ever add triangles;
+//   - i is the first corner in the facet's plane and no corner of that plane lies strictly
+//     inside the angle at i between j and k and beyond the edge j-k: the fan of the facet
+//     polygon from i, so each facet is covered once (the first of coincident corners stands
+//     for them all; a corner inside the polygon adds triangles, never removes one);
+// grown on every edge by u_grow (one pixel: the facets are exact). The fragment stage clips
+// the pixel's ray against the planes (planes_intersect).
 void hull_vertex(int solid, int index) {
-  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // dropped: no facet, or not this pass's side
+  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // dropped: no facet of the fan, or facing away
   v_solid = solid;
   v_face = 0;
   v_collapsed = 0;
@@ -110,32 +108,43 @@ void hull_vertex(int solid, int index) {
   for (int m = 0; m < 8; ++m) c[m] = solid_point(solid, vec3(m & 1, (m >> 1) & 1, (m >> 2) & 1));
   float size = 0.0;
   for (int m = 1; m < 8; ++m) size = max(size, length(c[m] - c[0]));
+  bool first_copy[8];  // the first of coincident corners
+  for (int m = 0; m < 8; ++m) {
+    first_copy[m] = true;
+    for (int e = 0; e < m; ++e) first_copy[m] = first_copy[m] && length(c[m] - c[e]) > 1e-6 * size;
+  }
   int tri = index / 21;
   int r = index - 21 * tri;
   ivec3 t = corner_triple(tri);
-  for (int m = 0; m < 8; ++m) {
-    bool earlier_copy = false;
-    for (int e = 0; e < 3; ++e) earlier_copy = earlier_copy || (m < t[e] && length(c[m] - c[t[e]]) <= 1e-6 * size);
-    if (earlier_copy) return;
-  }
+  if (!first_copy[t.x] || !first_copy[t.y] || !first_copy[t.z]) return;
   vec3 A = c[t.x], B = c[t.y], C = c[t.z];
   vec3 nrm = cross(B - A, C - A);
   float area = length(nrm);
   if (!(area > 1e-6 * size * size)) return;  // collinear: no facet
+  vec3 unit_n = nrm / area;
+  float tol = 1e-4 * size;
   float lo = 0.0, hi = 0.0;
   for (int m = 0; m < 8; ++m) {
-    float s = dot(c[m] - A, nrm) / area;
+    float s = dot(c[m] - A, unit_n);
     lo = min(lo, s);
     hi = max(hi, s);
   }
-  float tol = 1e-4 * size;
   if (hi > tol && lo < -tol) return;  // corners on both sides: inside the hull
   vec3 outward = hi <= tol ? nrm : -nrm;
   vec3 view = ORTHOGRAPHIC ? u_forward : A - u_eye;
-  float facing = dot(outward, view) / (area * length(view));  // < 0: faces the eye
-  bool both = hi <= tol && lo >= -tol;                       // all corners in one plane
-  if (!both && (u_raster_pass == 0 ? facing > 1e-3 : facing < -1e-3)) return;
-  vec2 sa, sb;
+  bool both = hi <= tol && lo >= -tol;  // all corners in one plane: either side
+  if (!both && dot(outward, view) > 1e-3 * area * length(view)) return;  // faces away
+  for (int m = 0; m < 8; ++m) {  // the fan from the facet's first corner
+    if (!first_copy[m] || m == t.x || m == t.y || m == t.z || abs(dot(c[m] - A, unit_n)) > tol) continue;
+    if (m < t.x) return;
+    // Strictly inside the angle at A and beyond the edge B-C (A's side is positive): a vertex of
+    // the facet polygon between B and C, so (A, B, C) is no triangle of the fan. A corner inside
+    // the polygon (not beyond B-C) excludes nothing.
+    vec3 x = c[m] - A;
+    float in_b = dot(cross(B - A, x), unit_n), in_c = dot(cross(x, C - A), unit_n);
+    float beyond = -dot(cross(C - B, c[m] - B), unit_n);
+    if (in_b > tol * size && in_c > tol * size && beyond > tol * size) return;
+  }
   vec3 X[3] = vec3[](A, B, C);
   v_world = A;
   if (r < 3) {
@@ -143,12 +152,15 @@ void hull_vertex(int solid, int index) {
     return;
   }
   int edge = (r - 3) / 6;
-  sa = ndc_of(clip_of(X[edge]));
-  sb = ndc_of(clip_of(X[(edge + 1) % 3]));
+  vec2 sa = ndc_of(clip_of(X[edge])), sb = ndc_of(clip_of(X[(edge + 1) % 3]));
   gl_Position = vec4(grown_corner(sa, sb, u_grow[solid * 6], RECT_CORNERS[(r - 3) % 6]), 0.0, 1.0);
 }
 #endif
 
+// Quad q of a face has an edge far shorter than its longest while the quad itself keeps an
+// area: the face's parametrization collapses there (a pole, an apex), where Newton's polish
+// from a seed near the collapse may leave the face. A face collapsed as a whole (an edge of
+// the solid, e.g. a cylinder's axis) has no area and no root: its fragments need no search.
 int quad_collapses(int solid, int face, ivec2 q, float h) {
   vec3 p00 = solid_point(solid, face_uvw(face, vec2(q) * h));
   vec3 p10 = solid_point(solid, face_uvw(face, vec2(q + ivec2(1, 0)) * h));

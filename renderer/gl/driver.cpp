@@ -236,7 +236,7 @@ void Driver::ensure_targets(int width, int height) {
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
   for (int i = 0; i <= kTargets; ++i)
     if (attached_[i]) {
-      const GLenum point = i < kTargets ? GL_COLOR_ATTACHMENT0 + i : GL_DEPTH_ATTACHMENT;
+      const GLenum point = i < kTargets ? GL_COLOR_ATTACHMENT0 + i : GL_DEPTH_STENCIL_ATTACHMENT;
       gl_.FramebufferTexture2D(GL_FRAMEBUFFER, point, GL_TEXTURE_2D, 0, 0);
       attached_[i] = 0;
     }
@@ -476,9 +476,12 @@ std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) 
 }
 
 std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& stop) {
+  if (plan.solid_vertices.size() > 255) throw InternalError("more solids than an 8-bit stencil can tell apart");
   clear_to_miss(plan);  // pixels no triangle covers
-  // Channels each pass may write: the nearest surface everything but the exit; the farthest
-  // only the exit (target 4), t_out (target 1 .z) and the first interval's end (target 5 .x).
+  // Channels each pass may write: the nearest surface everything (its exit channels are
+  // overwritten by the exit pass, except for a solid drawn in the entry pass only, whose
+  // fragments write its exit); the farthest only the exit (target 4), t_out (target 1 .z) and
+  // the first interval's end (target 5 .x).
   const bool exit_pass[kTargets][4] = {{false, false, false, false}, {false, false, true, false},
                                        {false, false, false, false}, {false, false, false, false},
                                        {true, true, true, true},     {true, false, false, false},
@@ -503,11 +506,12 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const StopToken& s
     gl_.StencilOp(GL_KEEP, GL_KEEP, pass == 0 ? GL_REPLACE : GL_KEEP);
     for (int i = 0; i < kTargets; ++i) {
       const bool* m = exit_pass[i];
-      if (pass == 0) gl_.ColorMaski(i, i != 4, i != 4, i != 4, i != 4);
+      if (pass == 0) gl_.ColorMaski(i, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
       else gl_.ColorMaski(i, m[0], m[1], m[2], m[3]);
     }
     gl_.QueryCounter(queries_[0], GL_TIMESTAMP);
-    for (std::size_t s = 0; s < plan.solid_vertices.size(); ++s) {
+    for (std::size_t s = 0; s < plan.solid_vertices.size() && !stop_requested(stop); ++s) {
+      if (pass == 1 && plan.solid_entry_only[s]) continue;
       gl_.StencilFunc(pass == 0 ? GL_ALWAYS : GL_EQUAL, static_cast<GLint>(s + 1), 0xff);
       if (solid_loc >= 0) gl_.Uniform1i(solid_loc, static_cast<GLint>(s));
       gl_.DrawArrays(GL_TRIANGLES, 0, plan.solid_vertices[s]);

@@ -298,9 +298,11 @@ RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl
   if (plan.rasterized) {
     const int n = tessellation_for(method, scene.method_options);
     u.push_back(ints("u_tessellation", 1, {n}));
-    for (Method m : resolved.solid_methods)  // 6 faces x N² quads, or a hull's 56 corner triples
-      plan.solid_vertices.push_back(m == Method::Planes ? kHullVertices
-                                                        : 6 * method_info(method).vertices_per_quad * n * n);
+    for (Method m : resolved.solid_methods) {  // 6 faces x N² quads, or a hull's 56 corner triples
+      const bool hull = method == Method::RasterNewton && m == Method::Planes;
+      plan.solid_vertices.push_back(hull ? kHullVertices : 6 * method_info(method).vertices_per_quad * n * n);
+      plan.solid_entry_only.push_back(hull);
+    }
     if (method == Method::RasterNewton) u.push_back(floats("u_grow", 2, raster_growth_ndc(resolved, n)));
   }
   return plan;

@@ -64,6 +64,9 @@ struct RenderPlan {
   /// vertices (uniform u_solid = s), in two depth passes (renderer/gl/driver.cpp).
   bool rasterized = false;
   std::vector<int> solid_vertices;
+  /// Per solid: drawn in the entry pass only, its fragments writing the exit too
+  /// (raster-newton's hull solids, clipped by planes).
+  std::vector<bool> solid_entry_only;
   /// Camera images of ray methods with bounds (or planes): only pixels inside it can meet a
   /// solid; the rest is cleared to the miss values (what main.glsl writes there). Unset: the
   /// whole image (intersect mode, newton-fd, an eye at a solid's bounds).

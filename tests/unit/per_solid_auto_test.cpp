@@ -93,6 +93,10 @@ TEST(PerSolidAuto, TheMixedProgramDrawsWhatNewtonDraws) {
   EXPECT_LE(differing(mixed, newton, 1e-4), 2);
   // The comparison can fail: the tetrahedron moved by 2 % of its size changes many pixels.
   EXPECT_GT(differing(depth_of(scene("auto", 0.03)), newton, 1e-4), 20);
+  // 4 samples per pixel: the ray program of planes and newton (no raster-newton), against
+  // newton on both.
+  EXPECT_EQ(resolve_scene(parse_scene(scene("auto", 0.0, 4))).method, Method::Newton);
+  EXPECT_LE(differing(depth_of(scene("auto", 0.0, 4)), depth_of(scene("newton", 0.0, 4)), 1e-4), 2);
 }
 
 TEST(PerSolidAuto, AnswersListWhatTracedEachSolid) {
