@@ -21,6 +21,11 @@ def main():
     rows = [row("null", 5.0, 0.0), row("newton", 100.0, 1e-7),
             row("tessellate", 10.0, 1e-3, "", 32), row("tessellate", 50.0, 1e-5, "tessellation", 128),
             row("tessellate", 200.0, 1e-6, "tessellation", 512)]
+    # Embree rows (bench_embree.cpp) carry no delta or max_iterations; their sweep is the chord tolerance.
+    for ms, err, sweep, tol in ((20.0, 1e-4, "", 1e-4), (25.0, 1e-5, "tolerance", 1e-5)):
+        rows.append({"scene": "curved", "width": 1920, "height": 1080, "series": "embree", "method": "embree",
+                     "sweep": sweep, "chord_tolerance": tol, "triangles": 1000, "bvh_ms": 3.0, "tessellation": None,
+                     "render_ms": ms, "accuracy": {"depth": {"t": {"max": err}}}})
     stability = {"rows": [{"family": "generic", "method": "newton", "segments": 100, "wrong": 0},
                           {"family": "sliver", "method": "newton", "segments": 100, "wrong": 1}]}
     with tempfile.TemporaryDirectory() as d:
@@ -45,6 +50,8 @@ def main():
     assert cells[5] == "128–512", cells
     assert math.isclose(float(cells[6]), expected, rel_tol=0.02), cells
     assert cells[7] == f"{expected / 1e-7:.2g}×", cells
+    embree = [line for line in table.splitlines() if "| embree (1000 triangles, BVH 3 ms apart) |" in line]
+    assert len(embree) == 1, table  # the default row only; the sweep point is drawn, not tabled
     print("ok")
 
 
