@@ -4,7 +4,7 @@
 // face system (solve_face.glsl, analytic Jacobian). A fragment whose polish does not converge
 // to a root inside the face (the watertight band) is discarded: the grown triangles cover
 // pixels the surface does not. The depth is the polished t, so the driver's two depth passes
-// (renderer/gl/driver.cpp draw_rasterized, which sets u_raster_pass) keep the nearest root
+// (renderer/gl/driver_passes.cpp draw_rasterized, which sets u_raster_pass) keep the nearest root
 // (colour, entry, normal) and the farthest (exit), as for tessellate. Replaces main.glsl.
 // A solid of SOLID_HULL (certified convex faceted, drawn as its hull's facets) is traced by
 // the closed form instead (hull_fragment): planes_intersect, method_planes.glsl renamed.
@@ -22,6 +22,7 @@ uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthe
 // (solid_eval's switch, SOLID_HULL) is uniform; llvmpipe runs every side of a branch on a
 // varying it cannot prove uniform.
 uniform int u_solid;
+uniform int u_solid_id;  // its index in the scene (the solid channel): u_solid unless the scene's solids run in several programs
 
 // newton's search on this fragment's face: its five seeds over the bounds span, each capped
 // like the polish. An accepted root replaces (root, n) when none was `found` yet or when it is
@@ -52,7 +53,7 @@ void write_fragment(vec3 D, float t_in, float t_out, vec3 normal, vec3 uvw_in, i
   float lambert = max(dot(normal, -u_light_dir), 0.0);
   out_color = color_output(vec4(solid_color(u_solid) * (0.15 + 0.85 * lambert), 1.0));
   if (WRITE_DATA) {
-    out_depth = vec4(t_in * length(D) * u_length_unit, t_in, t_out, float(u_solid));
+    out_depth = vec4(t_in * length(D) * u_length_unit, t_in, t_out, float(u_solid_id));
     out_normal = vec4(normal, float(iterations));
     out_entry = vec4(uvw_in, float(face_in));
     out_exit = vec4(uvw_out, float(face_out));
@@ -74,15 +75,8 @@ void hull_fragment(vec3 P, vec3 Q) {
 }
 #endif
 
-void main() {
-  vec3 P, Q;
-  fragment_segment(vec2(0.5), P, Q);
-#ifdef RASTER_HULLS
-  if (SOLID_HULL[u_solid]) {
-    hull_fragment(P, Q);
-    return;
-  }
-#endif
+// A fragment of a polished solid: Newton on its face from the rasterized seed.
+void polish_fragment(vec3 P, vec3 Q) {
   vec3 D = Q - P;
   int iterations = 0;
   vec3 seed = vec3(v_xy, dot(v_world - P, D) / dot(D, D));
@@ -109,4 +103,17 @@ void main() {
   if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it
   vec3 uvw = face_uvw(v_face, root.xy);
   write_fragment(D, root.z, root.z, normal, uvw, v_face, uvw, v_face, iterations);
+}
+
+void main() {
+  vec3 P, Q;
+  fragment_segment(vec2(0.5), P, Q);
+#if defined(RASTER_HULLS_ONLY)
+  hull_fragment(P, Q);  // a program of hulls only: none of the polish is compiled in
+#elif defined(RASTER_HULLS)
+  if (SOLID_HULL[u_solid]) hull_fragment(P, Q);
+  else polish_fragment(P, Q);
+#else
+  polish_fragment(P, Q);
+#endif
 }

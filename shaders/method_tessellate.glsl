@@ -2,7 +2,7 @@
 // casting. The triangles of tessellate.vert.glsl are rasterized twice with a depth test on
 // the ray parameter t: the nearest surface (colour, entry, normal) with GL_LESS, then the
 // farthest (exit) with GL_GREATER; the driver masks what each pass may write
-// (renderer/gl/driver.cpp). Replaces main.glsl: there is no per-pixel solver here.
+// (renderer/gl/driver_passes.cpp). Replaces main.glsl: there is no per-pixel solver here.
 
 in vec3 v_world;
 in vec3 v_uvw;

@@ -8,7 +8,7 @@ uniform vec3 u_right;
 uniform vec3 u_up;
 uniform vec2 u_extent;
 // The solid this draw rasterizes: the driver draws one solid at a time (so that the exit pass
-// keeps to the solid the entry pass found: renderer/gl/driver.cpp draw_rasterized).
+// keeps to the solid the entry pass found: renderer/gl/driver_passes.cpp draw_rasterized).
 uniform int u_solid;
 
 // The clip space of the pixel rays (api.md "Pixel rays"): x and y are the image-plane

@@ -1,6 +1,7 @@
 #pragma once
-// GL *driver*: compiles (and caches) programs, draws a RenderPlan in tiles into float
-// targets and reads them back. Lives on the thread that owns the platform's context.
+// GL *driver*: compiles (and caches) programs, draws a RenderPlan into float targets (in
+// tiles, or in two depth passes for a rasterized method: driver_passes.cpp) and reads them
+// back. Lives on the thread that owns the platform's context.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "renderer/image/frame.h"
 #include "renderer/gl/gl_api.h"
@@ -63,7 +65,8 @@ class Driver {
   void check(const char* what);
   void clear_to_miss(const RenderPlan& plan);  // every target to what a missing segment writes
   std::uint64_t draw_tiles(const RenderPlan& plan, const StopToken& stop);
-  std::uint64_t draw_rasterized(const RenderPlan& plan, const StopToken& stop);
+  // `programs`: the plan's program, then those of plan.more_programs (uniforms set).
+  std::uint64_t draw_rasterized(const RenderPlan& plan, const std::vector<GLuint>& programs, const StopToken& stop);
   std::uint64_t elapsed_ns(const GLuint* pair);  // waits for the pair's second timestamp
 
   std::unique_ptr<Platform> platform_;
@@ -84,9 +87,10 @@ class Driver {
   GLuint queries_[4] = {};  // two timestamp pairs: two tiles in flight
   static constexpr int kTargets = shader::kTargetCount;
   /// Target textures at target_w_ x target_h_ by (location, internal format); location -1 is
-  /// the 32-bit float depth buffer (the ray parameter t of rasterized methods).
+  /// the depth-stencil buffer of rasterized methods (32-bit float depth: the ray parameter t;
+  /// 8-bit stencil: which solid the entry pass found).
   std::map<std::pair<int, GLenum>, GLuint> textures_;
-  GLuint attached_[kTargets + 1] = {};  // texture at each colour location now; [kTargets]: depth
+  GLuint attached_[kTargets + 1] = {};  // texture at each colour location now; [kTargets]: depth-stencil
   bool pack_invert_ = false;   // GL_MESA_pack_invert: glReadPixels can write rows top first
   GLuint segment_textures_[2] = {};
   int target_w_ = 0, target_h_ = 0;

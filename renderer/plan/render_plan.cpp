@@ -1,6 +1,7 @@
 #include "renderer/plan/render_plan.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -75,10 +76,13 @@ struct Program {
 };
 
 // `solid_methods`: per solid, the method that traces it (all `method` unless auto chose per
-// solid: planes for the certified convex faceted ones, newton for the others).
+// solid: planes for the certified convex faceted ones, newton for the others). `frame_of`:
+// the solids whose bounds give the program's frame (default: `facts`; a program of some of a
+// scene's solids takes the whole scene's, so every program rounds the pixel rays alike).
 Program build_program(const std::vector<Solid>& solids, const std::vector<const SolidFacts*>& facts, Method method,
                       const std::vector<Method>& solid_methods, const MethodOptions& options,
-                      const std::string& solids_path, bool single, ShaderFeatures variant) {
+                      const std::string& solids_path, bool single, ShaderFeatures variant,
+                      const std::vector<const SolidFacts*>* frame_of = nullptr) {
   Program prog;
   prog.features = std::move(variant);
   ShaderFeatures& f = prog.features;
@@ -94,10 +98,10 @@ Program build_program(const std::vector<Solid>& solids, const std::vector<const 
   f.bounds = !fd && any([](Method m) { return m != Method::Planes; });
   std::vector<Bounds> bounds;
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
-  for (const SolidFacts* sf : facts) {
-    bounds.push_back(sf->bounds);
-    lo = glm::min(lo, bounds.back().lo);
-    hi = glm::max(hi, bounds.back().hi);
+  for (const SolidFacts* sf : facts) bounds.push_back(sf->bounds);
+  for (const SolidFacts* sf : frame_of ? *frame_of : facts) {  // the frame: these solids' bounds
+    lo = glm::min(lo, sf->bounds.lo);
+    hi = glm::max(hi, sf->bounds.hi);
   }
   if (!fd) {
     prog.origin = 0.5 * (lo + hi);
@@ -220,7 +224,53 @@ void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method meth
 
 }  // namespace
 
+namespace {
+RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const gl::StopToken& stop,
+                        const std::vector<const SolidFacts*>* frame_of);
+
+// A rasterized scene of polished and hull solids (auto): one program for each kind, in the
+// frame of the whole scene. The polished solids' plan carries the hulls' in more_programs.
+RenderPlan plan_groups(const ResolvedScene& resolved, unsigned outputs, const gl::StopToken& stop) {
+  std::vector<const SolidFacts*> all;
+  for (const SolidFacts& f : resolved.facts) all.push_back(&f);
+  std::vector<int> program_of, local;
+  std::array<ResolvedScene, 2> sub;  // 0: polished by raster-newton, 1: hulls clipped by planes
+  for (std::size_t i = 0; i < resolved.facts.size(); ++i) {
+    const int g = resolved.solid_methods[i] == Method::Planes ? 1 : 0;
+    program_of.push_back(g);
+    local.push_back(static_cast<int>(sub[g].scene.solids.size()));
+    sub[g].scene.solids.push_back(resolved.scene.solids[i]);
+    sub[g].facts.push_back(resolved.facts[i]);
+    sub[g].solid_methods.push_back(resolved.solid_methods[i]);
+  }
+  std::array<RenderPlan, 2> plans;
+  for (int g = 0; g < 2; ++g) {
+    std::vector<Solid> solids = std::move(sub[g].scene.solids);
+    sub[g].scene = resolved.scene;
+    sub[g].scene.solids = std::move(solids);
+    sub[g].method = resolved.method;
+    sub[g].camera = resolved.camera;
+    plans[g] = plan_program(sub[g], outputs, stop, &all);
+  }
+  RenderPlan plan = std::move(plans[0]);
+  plan.more_programs.push_back(std::move(plans[1]));
+  plan.solid_program = std::move(program_of);
+  plan.solid_local = std::move(local);
+  return plan;
+}
+}  // namespace
+
 RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl::StopToken& stop) {
+  const auto& m = resolved.solid_methods;
+  if (resolved.method == Method::RasterNewton && std::count(m.begin(), m.end(), Method::Planes) > 0 &&
+      std::count(m.begin(), m.end(), Method::Planes) < static_cast<long>(m.size()))
+    return plan_groups(resolved, outputs, stop);
+  return plan_program(resolved, outputs, stop, nullptr);
+}
+
+namespace {
+RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const gl::StopToken& stop,
+                        const std::vector<const SolidFacts*>* frame_of) {
   RenderPlan plan;
   const Scene& scene = resolved.scene;
   const Method method = resolved.method;
@@ -245,7 +295,7 @@ RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl
   std::vector<const SolidFacts*> facts;
   for (const SolidFacts& sf : resolved.facts) facts.push_back(&sf);
   Program prog = build_program(scene.solids, facts, method, resolved.solid_methods, scene.method_options, "solids",
-                               false, variant);
+                               false, variant, frame_of);
   set_program(plan, scene.solids, method, prog, stop);
   plan.width = scene.image.width;
   plan.height = scene.image.height;
@@ -307,6 +357,8 @@ RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl
   }
   return plan;
 }
+
+}  // namespace
 
 RenderPlan plan_intersect(const ResolvedIntersect& resolved, const gl::StopToken& stop) {
   RenderPlan plan;

@@ -61,12 +61,19 @@ struct RenderPlan {
   Method method = Method::NewtonFd;
   /// Ray methods draw their footprint polygon (or one full-viewport triangle) per tile; a
   /// rasterized method (tessellate, raster-newton) draws each solid s with `solid_vertices[s]`
-  /// vertices (uniform u_solid = s), in two depth passes (renderer/gl/driver.cpp).
+  /// vertices (uniform u_solid = s), in two depth passes (renderer/gl/driver_passes.cpp).
   bool rasterized = false;
   std::vector<int> solid_vertices;
   /// Per solid: drawn in the entry pass only, its fragments writing the exit too
   /// (raster-newton's hull solids, clipped by planes).
   std::vector<bool> solid_entry_only;
+  /// A rasterized scene whose solids run in more than one program (auto: the polished solids
+  /// in this plan's program, the hulls in one of their own, so neither pays for the other:
+  /// llvmpipe's cost per fragment grows with the program): the other programs' plans, and
+  /// per solid of the scene which program draws it (0: this plan, g > 0: more_programs[g − 1])
+  /// and its index there. Empty: this plan's program draws every solid.
+  std::vector<RenderPlan> more_programs;
+  std::vector<int> solid_program, solid_local;
   /// Camera images of ray methods with bounds (or planes): only pixels inside it can meet a
   /// solid; the rest is cleared to the miss values (what main.glsl writes there). Unset: the
   /// whole image (intersect mode, newton-fd, an eye at a solid's bounds).

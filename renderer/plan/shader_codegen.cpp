@@ -147,6 +147,8 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   }
   if (!features.hull_solids.empty()) {
     out += "// raster-newton: solids drawn as their hull and traced by the closed form (planes).\n#define RASTER_HULLS\n";
+    if (std::all_of(features.hull_solids.begin(), features.hull_solids.end(), [](bool b) { return b; }))
+      out += "#define RASTER_HULLS_ONLY\n";
     out += "const bool SOLID_HULL[" + ns + "] = bool[](";
     for (std::size_t i = 0; i < solids.size(); ++i) out += std::string(i ? ", " : "") + flag(features.hull_solids[i]);
     out += ");\n\n";

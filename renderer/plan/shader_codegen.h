@@ -42,7 +42,8 @@ struct ShaderFeatures {
   std::vector<Method> solid_methods;
   /// raster-newton only: per solid, whether it is drawn as its hull and traced by the closed
   /// form (auto's choice for a certified convex faceted solid beside a curved one): SOLID_HULL[]
-  /// and RASTER_HULLS in both stages, and method_planes.glsl as planes_intersect. Empty: none.
+  /// and RASTER_HULLS in both stages (RASTER_HULLS_ONLY when every solid is one), and
+  /// method_planes.glsl as planes_intersect. Empty: none.
   std::vector<bool> hull_solids;
 };
 

@@ -70,12 +70,22 @@ TEST(PerSolidAuto, RasterNewtonForTheCurvedOneAndTheFacetedOneAsItsHull) {
   const ResolvedScene r = resolve_scene(parse_scene(scene("auto")));
   EXPECT_EQ(r.method, Method::RasterNewton);
   EXPECT_EQ(r.solid_methods, (std::vector<Method>{Method::Planes, Method::RasterNewton}));
+  // Two programs: the cylinder's (polished, no hull code) and the tetrahedron's (its hull,
+  // clipped by planes, no polish compiled in), each of one solid.
   const RenderPlan plan = plan_render(r, kOutColor8);
-  EXPECT_NE(plan.fragment_source.find("planes_intersect"), std::string::npos);
-  EXPECT_NE(plan.fragment_source.find("const bool SOLID_HULL[2] = bool[](true, false)"), std::string::npos);
-  EXPECT_EQ(plan.fragment_source.find("newton_intersect"), std::string::npos);
-  EXPECT_NE(plan.vertex_source.find("hull_vertex"), std::string::npos);
-  EXPECT_EQ(plan.solid_vertices[0], 21 * 56);  // the hull: every corner triple, grown
+  ASSERT_EQ(plan.more_programs.size(), 1u);
+  EXPECT_EQ(plan.solid_program, (std::vector<int>{1, 0}));
+  EXPECT_EQ(plan.solid_local, (std::vector<int>{0, 0}));
+  EXPECT_EQ(plan.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
+  EXPECT_NE(plan.fragment_source.find("const int NUM_SOLIDS = 1;"), std::string::npos);
+  const RenderPlan& hulls = plan.more_programs[0];
+  EXPECT_NE(hulls.fragment_source.find("planes_intersect"), std::string::npos);
+  EXPECT_NE(hulls.fragment_source.find("#define RASTER_HULLS_ONLY"), std::string::npos);
+  EXPECT_NE(hulls.fragment_source.find("const bool SOLID_HULL[1] = bool[](true)"), std::string::npos);
+  EXPECT_NE(hulls.vertex_source.find("hull_vertex"), std::string::npos);
+  EXPECT_EQ(hulls.solid_vertices[0], 21 * 56);  // the hull: every corner triple, grown
+  EXPECT_EQ(hulls.frame_origin, plan.frame_origin);  // one frame: the pixel rays rounded alike
+  EXPECT_EQ(hulls.frame_scale, plan.frame_scale);
   // raster-newton asked for: every solid polished, no hull, no planes.
   const RenderPlan asked = plan_render(resolve_scene(parse_scene(scene("raster-newton"))), kOutColor8);
   EXPECT_EQ(asked.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
