@@ -134,6 +134,7 @@ GLuint Driver::program_for(const RenderPlan& plan, DrawStats& stats) {
   }
   programs_[plan.program_key] = {program, ++use_clock_};
   stats.cache_hit = false;
+  ++stats.programs_added;
   stats.compile_ms = ms_since(start);
   check("compiling the program");
   return program;
@@ -368,6 +369,7 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
     stats.compile_ms += own.compile_ms;
     stats.validate_ms += own.validate_ms;
     stats.cache_hit = stats.cache_hit && own.cache_hit;
+    stats.programs_added += own.programs_added;
     if (own.program_source == "compiled") stats.program_source = own.program_source;
   }
   ensure_targets(plan.width, plan.height);

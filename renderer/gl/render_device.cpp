@@ -169,7 +169,7 @@ std::future<DrawResult> RenderDevice::submit(RenderPlan plan, gl::StopToken stop
         DrawResult r;
         if (faults().take()) throw ContextLost("injected GL failure (TPPS_FAULT_INJECT)");
         r.frame = driver_->draw(plan, stop, r.stats);
-        if (!r.stats.cache_hit) ++compiles_in_context_;
+        compiles_in_context_ += r.stats.programs_added;  // a rasterized scene may add two
         promise->set_value(std::move(r));
       } catch (const InternalError& e) {
         // A GL-layer failure: the context may be unusable. Unhealthy before the caller

@@ -39,7 +39,8 @@ struct DrawStats {
   double gpu_ms = 0.0;       // GL timestamps around the draws
   double readback_ms = 0.0;
   long long shaded_pixels = 0;  // pixels the fragment program ran for (the screen footprint)
-  bool cache_hit = false;    // the program was in this context's memory cache
+  bool cache_hit = false;    // the program (every program of the draw) was in this context's memory cache
+  int programs_added = 0;    // programs this draw added to the context (compiled or loaded from disk)
   std::string program_source;  // "memory", "disk" (persistent cache: program binary) or "compiled"
   std::string renderer;      // GL_RENDERER
   std::string backend;       // egl-device, egl-surfaceless, osmesa

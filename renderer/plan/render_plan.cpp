@@ -205,15 +205,21 @@ int tile_size_for(Method method) {
   }
 }
 
+// The fragment GLSL a request compiles, at most kMaxProgramBytes: compile time grows with it
+// (57 KiB: ~15 s on llvmpipe). Throws UserError (solids, not_renderable) beyond it.
+void check_program_size(std::size_t bytes) {
+  constexpr std::size_t kMaxProgramBytes = 96u << 10;
+  if (bytes > kMaxProgramBytes)
+    throw UserError("solids", "the weight expressions generate " + std::to_string(bytes >> 10) + " KiB of GLSL (limit " +
+                                  std::to_string(kMaxProgramBytes >> 10) + " KiB); simplify them",
+                    "not_renderable");
+}
+
 void set_program(RenderPlan& plan, const std::vector<Solid>& solids, Method method, const Program& prog,
                  const gl::StopToken& stop) {
   plan.method = method;
   plan.fragment_source = assemble_fragment_program(solids, method, prog.features, stop);
-  constexpr std::size_t kMaxProgramBytes = 96u << 10;  // compile time grows with it (57 KiB: ~15 s on llvmpipe)
-  if (plan.fragment_source.size() > kMaxProgramBytes)
-    throw UserError("solids", "the weight expressions generate " + std::to_string(plan.fragment_source.size() >> 10) +
-                                  " KiB of GLSL (limit " + std::to_string(kMaxProgramBytes >> 10) +
-                                  " KiB); simplify them", "not_renderable");
+  check_program_size(plan.fragment_source.size());
   plan.vertex_source = vertex_program(solids, method, prog.features, stop);
   plan.rasterized = method_info(method).rasterized;
   plan.program_key = source_hash(plan.vertex_source + '\0' + plan.fragment_source);
@@ -252,6 +258,7 @@ RenderPlan plan_groups(const ResolvedScene& resolved, unsigned outputs, const gl
     sub[g].camera = resolved.camera;
     plans[g] = plan_program(sub[g], outputs, stop, &all);
   }
+  check_program_size(plans[0].fragment_source.size() + plans[1].fragment_source.size());  // both compile
   RenderPlan plan = std::move(plans[0]);
   plan.more_programs.push_back(std::move(plans[1]));
   plan.solid_program = std::move(program_of);

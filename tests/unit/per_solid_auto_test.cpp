@@ -92,6 +92,23 @@ TEST(PerSolidAuto, RasterNewtonForTheCurvedOneAndTheFacetedOneAsItsHull) {
   EXPECT_EQ(asked.solid_vertices[0], asked.solid_vertices[1]);
 }
 
+TEST(PerSolidAuto, BothProgramsOfARasterizedSceneCountAsAdded) {
+  // The context is renewed after so many programs (render_device.cpp): a scene drawn by two
+  // programs adds two. A weight no other test uses makes both programs new here.
+  json request = scene("auto");
+  request["solids"][1]["weights"]["Z"] = "w*1.000123";
+  request["solids"][0] = {{"points", {{"O", {2.5, 0, 0}}, {"X", {4, 0, 0}}, {"Y", {2.5, 1.5, 0}}, {"Z", {2.5, 0, 1.5}}}},
+                          {"weights", {{"O", "1-u-v-w*1.000123"}, {"X", "u"}, {"Y", "v"}, {"Z", "w*1.000123"}}}};  // a box
+  const RenderPlan plan = plan_render(resolve_scene(parse_scene(request)), kOutColor8);
+  ASSERT_EQ(plan.more_programs.size(), 1u);
+  const DrawResult first = device().draw(plan);
+  EXPECT_FALSE(first.stats.cache_hit);
+  EXPECT_EQ(first.stats.programs_added, 2);
+  const DrawResult again = device().draw(plan);
+  EXPECT_TRUE(again.stats.cache_hit);
+  EXPECT_EQ(again.stats.programs_added, 0);
+}
+
 TEST(PerSolidAuto, TheMixedProgramDrawsWhatNewtonDraws) {
   const Frame mixed = depth_of(scene("auto"));
   const Frame newton = depth_of(scene("newton"));

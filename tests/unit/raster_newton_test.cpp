@@ -184,7 +184,7 @@ TEST(RasterNewton, WithoutGrowthHolesAppear) {
 
 TEST(RasterNewton, AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes) {
   // Scenes of curved and faceted solids: auto runs raster-newton for the curved ones and draws
-  // each certified convex faceted one as its hull, clipped by planes, in one program. Every
+  // each certified convex faceted one as its hull, clipped by planes, by a program of its own. Every
   // pixel must match the reference (t_in and t_out, the exit of the solid hit: the driver's
   // stencil keeps the exit pass to it), including a view where solids cover one another.
   nlohmann::json behind = example("curved-and-faceted");
