@@ -54,14 +54,19 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // A ray grazing a vertex crosses several face planes there within a few ulps, so spurious
   // ones come in clusters: they are dropped one by one until the end crossing is matched.
   float eps = 1e-4 * (span.y - span.x);
-  // Where the segment ends inside the bounds, an entry last is genuine when the segment ends
-  // inside the solid, and spurious (a vertex touched in a face's plane) when not.
+  // An entry last is genuine when the segment ends inside the solid, which the end itself
+  // decides (a point between may be inside while an exit after it was missed). Otherwise the
+  // piece just past the entry is inside when its exit was missed (bisection finds it, up to
+  // the end or the bounds' exit) and outside when the entry is spurious (a vertex touched in a
+  // face's plane).
   for (int guard = 0; guard < kMaxRoots && nroots > 0 && nroots < kMaxRoots && rdir[nroots - 1] > 0; ++guard) {
     int last = nroots - 1;
     vec3 q = ruvw[last];
-    if (span.y >= 1.0 && inside_at(solid, P, D, 0.5 * (rt[last] + span.y), q, h.iterations)) break;
-    if (span.y < 1.0 && rt[last] + eps < span.y && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
-      rt[nroots] = bisect_boundary(solid, P, D, rt[last] + eps, span.y, q, h.iterations);
+    float t_end = min(span.y, 1.0);
+    if (span.y >= 1.0 && inside_at(solid, P, D, 1.0, q, h.iterations)) break;
+    q = ruvw[last];
+    if (rt[last] + eps < t_end && inside_at(solid, P, D, rt[last] + eps, q, h.iterations)) {
+      rt[nroots] = bisect_boundary(solid, P, D, rt[last] + eps, t_end, q, h.iterations);
       vec3 n;
       rface[nroots] = march_face(solid, q, D, false, n);
       ruvw[nroots] = clamp(q, 0.0, 1.0);
@@ -71,14 +76,15 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       --nroots;
     }
   }
-  // Where the segment starts inside the bounds, an exit first is genuine when the segment
-  // starts inside the solid, and spurious (a vertex touched in a face's plane) when not.
+  // An exit first, likewise: genuine when the segment starts inside the solid; else the piece
+  // just before it tells a missed entry from a spurious exit.
   for (int guard = 0; guard < kMaxRoots && nroots > 0 && rdir[0] < 0; ++guard) {
     vec3 q = ruvw[0];
-    if (span.x <= 0.0 && inside_at(solid, P, D, 0.5 * (span.x + rt[0]), q, h.iterations)) break;
-    bool partner = span.x > 0.0 && nroots < kMaxRoots && rt[0] - eps > span.x &&
-                   inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
-    float t_entry = partner ? bisect_boundary(solid, P, D, rt[0] - eps, span.x, q, h.iterations) : 0.0;
+    float t_start = max(span.x, 0.0);
+    if (span.x <= 0.0 && inside_at(solid, P, D, 0.0, q, h.iterations)) break;
+    q = ruvw[0];
+    bool partner = nroots < kMaxRoots && rt[0] - eps > t_start && inside_at(solid, P, D, rt[0] - eps, q, h.iterations);
+    float t_entry = partner ? bisect_boundary(solid, P, D, rt[0] - eps, t_start, q, h.iterations) : 0.0;
     if (partner) {  // make room at the front for the missed entry
       for (int j = nroots; j > 0; --j) {
         rt[j] = rt[j - 1];

@@ -8,6 +8,10 @@
 // inversion (solve_inside.glsl) at their ends — only in programs where some segment end can
 // lie inside a solid's bounds (ENDS_MAY_BE_INSIDE; llvmpipe pays for a branch on every pixel).
 
+// Roots this close in t (a touch, or one crossing found on two faces at their shared edge)
+// count as one crossing, whose partner newton then looks for.
+const float kLoneCrossing = 1e-5;
+
 Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   Hit h = no_hit();
   vec3 D = Q - P;
@@ -40,7 +44,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // Newton does not converge. The inside test just past (or before) the crossing tells, and
   // bisection finds the missed boundary. (Faceted solids skip it: every planar face has its
   // one root, and llvmpipe pays for a branch on every pixel.)
-  if (curved && h.hit && h.t_out - h.t_in <= 1e-6) {
+  if (curved && h.hit && h.t_out - h.t_in <= kLoneCrossing) {
     float eps = 1e-4 * (span.y - span.x);
     vec3 q = h.uvw_in;
     if (h.t_out + eps < span.y && inside_at(solid, P, D, h.t_out + eps, q, h.iterations)) {
@@ -60,31 +64,47 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   }
   if (!ENDS_MAY_BE_INSIDE) return h;  // one crossing alone is then a touch: both ends lie outside
   vec3 Dn = normalize(D);
-  if (!h.hit) {  // no crossing: wholly outside, or wholly inside (both ends inside the bounds)
-    vec3 p = vec3(0.5);
-    if (span.x <= 0.0 && span.y >= 1.0 && inside_at(solid, P, D, 0.5, p, h.iterations)) {
-      h.hit = true;
-      h.t_in = 0.0;
-      h.t_out = 1.0;
-      h.uvw_in = p;
-      h.uvw_out = p;
-      h.normal = -Dn;
+  if (!h.hit) {
+    // No crossing found: wholly outside, wholly inside, or one end inside and its crossing
+    // missed (Newton does not converge where a face collapses: a pole, an axis). The ends
+    // inside the bounds decide; bisection on the inside test finds a missed crossing.
+    vec3 p_start = vec3(0.5), p_end = vec3(0.5);
+    bool start_inside = span.x <= 0.0 && inside_at(solid, P, D, 0.0, p_start, h.iterations);
+    bool end_inside = span.y >= 1.0 && inside_at(solid, P, D, 1.0, p_end, h.iterations);
+    if (!start_inside && !end_inside) return h;
+    h.hit = true;
+    h.t_in = 0.0;
+    h.t_out = 1.0;
+    h.uvw_in = start_inside ? p_start : p_end;
+    h.uvw_out = end_inside ? p_end : p_start;
+    h.normal = -Dn;
+    if (!end_inside) {  // starts inside: the exit lies before the bounds' exit (or Q)
+      vec3 q = p_start;
+      h.t_out = bisect_boundary(solid, P, D, 0.0, min(span.y, 1.0), q, h.iterations);
+      vec3 n;
+      h.face_out = march_face(solid, q, D, false, n);
+      h.uvw_out = clamp(q, 0.0, 1.0);
+    } else if (!start_inside) {  // ends inside: the entry lies after the bounds' entry (or P)
+      vec3 q = p_end;
+      h.t_in = bisect_boundary(solid, P, D, 1.0, max(span.x, 0.0), q, h.iterations);
+      h.face_in = march_face(solid, q, D, true, h.normal);
+      h.uvw_in = clamp(q, 0.0, 1.0);
     }
     return h;
   }
-  if (h.t_out - h.t_in > 1e-6) return h;  // entry and exit
-  // One distinct crossing: the piece before it is inside (the segment starts inside), or the
-  // piece after it is (it ends inside), or neither (a touch).
+  // The ends inside the bounds: a segment that starts inside the solid enters it at 0 and one
+  // that ends inside leaves it at 1, whatever crossings Newton found between (a lone one, or on
+  // a non-convex solid an exit and a re-entry); with neither, a lone crossing is a touch. The
+  // ends themselves are tested (a point between may be inside while a crossing was missed).
   vec3 p = h.uvw_in;
-  if (span.x <= 0.0 && inside_at(solid, P, D, 0.5 * h.t_in, p, h.iterations)) {
+  if (span.x <= 0.0 && inside_at(solid, P, D, 0.0, p, h.iterations)) {
     h.t_in = 0.0;
     h.face_in = -1;
     h.uvw_in = p;
     h.normal = -Dn;
-    return h;
   }
   p = h.uvw_out;
-  if (span.y >= 1.0 && inside_at(solid, P, D, 0.5 * (h.t_out + 1.0), p, h.iterations)) {
+  if (span.y >= 1.0 && inside_at(solid, P, D, 1.0, p, h.iterations)) {
     h.t_out = 1.0;
     h.face_out = -1;
     h.uvw_out = p;

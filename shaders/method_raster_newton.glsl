@@ -24,14 +24,17 @@ uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthe
 uniform int u_solid;
 uniform int u_solid_id;  // its index in the scene (the solid channel): u_solid unless the scene's solids run in several programs
 
-// newton's search on this fragment's face: its five seeds over the bounds span, each capped
-// like the polish. An accepted root replaces (root, n) when none was `found` yet or when it is
-// nearer (entry pass) or farther (exit pass); true when a root is held afterwards.
-bool search_face(vec3 P, vec3 D, vec2 span, bool found, inout vec3 root, inout vec3 n, inout int iterations) {
-  for (int k = 0; k < 5; ++k) {
+// newton's search on this fragment's face: its five seeds over the bounds span, then `extra`
+// when `use_extra`, each capped like the polish. An accepted root replaces (root, n) when none
+// was `found` yet or when it is nearer (entry pass) or farther (exit pass); true when a root is
+// held afterwards.
+bool search_face(vec3 P, vec3 D, vec2 span, bool found, vec3 extra, bool use_extra, inout vec3 root, inout vec3 n,
+                 inout int iterations) {
+  for (int k = 0; k < 6; ++k) {
+    if (k == 5 && !use_extra) break;
     vec3 r2, n2, inward2;
-    if (!newton_face_steps(u_solid, v_face, P, D, face_seed(k, span), false, min(u_max_iterations, kPolishIterations),
-                           r2, n2, inward2, iterations) ||
+    if (!newton_face_steps(u_solid, v_face, P, D, k < 5 ? face_seed(k, span) : extra, false,
+                           min(u_max_iterations, kPolishIterations), r2, n2, inward2, iterations) ||
         !accept_root(u_solid, v_face, P, D, r2))
       continue;
     if (!found || (u_raster_pass == 1 ? r2.z > root.z : r2.z < root.z)) {
@@ -82,22 +85,28 @@ void polish_fragment(vec3 P, vec3 Q) {
   vec3 seed = vec3(v_xy, dot(v_world - P, D) / dot(D, D));
   vec3 root, n, inward;
   vec2 span;
-  bool found = newton_face_steps(u_solid, v_face, P, D, seed, true, min(u_max_iterations, kPolishIterations), root, n,
-                                 inward, iterations) &&
-               accept_root(u_solid, v_face, P, D, root);
+  bool converged = newton_face_steps(u_solid, v_face, P, D, seed, true, min(u_max_iterations, kPolishIterations),
+                                     root, n, inward, iterations);
+  bool found = converged && accept_root(u_solid, v_face, P, D, root);
   // A failed polish over a triangle where the face collapses (a pole, an apex: the Jacobian
-  // near the seed is nearly singular and Newton leaves the face): newton's search on this face
-  // (its five seeds over the bounds span) decides, as for newton itself.
-  if (!found && v_collapsed != 0 && solid_span(u_solid, P, Q, span)) {
-    found = search_face(P, D, span, found, root, n, iterations);
+  // near the seed is nearly singular and Newton leaves the face), or one that converged to a
+  // grazing root just outside the face (near a silhouette at the face's border the ray meets
+  // the surface twice, and the seed of a grown border may reach the crossing beyond the border
+  // while the other lies inside): newton's search on this face (its five seeds over the bounds
+  // span) decides, as for newton itself.
+  bool grazing_outside = converged && !found && abs(dot(n, D)) < kGrazing * length(n) * length(D);
+  if (!found && (v_collapsed != 0 || grazing_outside) && solid_span(u_solid, P, Q, span)) {
+    found = search_face(P, D, span, found, seed, false, root, n, iterations);
   }
   if (!found) discard;
   // Near a silhouette of the face the ray meets it twice, and both crossings may lie over one
   // chord triangle, whose plane seeds only one of them: a grazing root sends the fragment to
   // newton's search on this face (its five seeds over the bounds span, each capped like the
-  // polish), and the pass keeps the nearest or the farthest root found.
+  // polish), and the pass keeps the nearest or the farthest root found. Newton from every one
+  // of those seeds may still reach the same crossing of the pair: a sixth seed, the rasterized
+  // one mirrored away from the polished root, lies on the other side of the fold.
   if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(u_solid, P, Q, span)) {
-    search_face(P, D, span, true, root, n, iterations);
+    search_face(P, D, span, true, 2.0 * seed - root, true, root, n, iterations);
   }
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
   if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it

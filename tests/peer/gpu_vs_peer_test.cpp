@@ -29,21 +29,18 @@ using Key = std::pair<std::string, Method>;
 // Pairs not listed must be 0. What they are, after the newton fixes of issue 15 (inside tests
 // at segment ends, collapsed-face roots; before them newton/auto also missed segments wholly
 // inside, wrote t_in = 0 on the shell with the eye outside, reported false "ends inside" and
-// hits 1-4 ulps outside a vertex — now 0 on the cylinder sector, far, huge and vertex-graze):
-// - newton: one ray on the annulus (a root missed where a face collapses; the bisection
-//   fallback finds most of them). auto renders these single curved solids with raster-newton
-//   and traces segments with march: its sphere-sector count is march's segment.
+// hits 1-4 ulps outside a vertex — now 0 on the cylinder sector, far, huge and vertex-graze),
+// and the fixes for missed crossings (before them: newton 1 on the annulus, a root missed where
+// a face collapses; march and auto 1 depth on the sphere sector, an "ends inside" decided at a
+// point between instead of at the end):
 // - raster-newton (and so auto): one pixel on the shell whose ray enters through face u=1 at
 //   w = 0.991 and leaves through the outer sphere 0.024 later: no fragment of face w=1 at that
 //   pixel polishes to the exit (its growth band seeds off the surface there), so the chord is
 //   a touch.
-// - march: one depth error on the sphere sector (before its bisection fallback for a missed
-//   partner: t_out past the true exit on the shell, sphere sector and annulus).
 // - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
 //   curved solid, and tiny solids (its absolute Δ = 1e-3).
 const std::map<Key, long>& recorded() {
   static const std::map<Key, long> r = {
-      {{"annulus-sector", Method::Newton}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
       {{"annulus-sector", Method::NewtonFd}, 16},  // known failure, issue 15: holes 15 spurious 0 depth 1
       {{"cylinder-sector", Method::NewtonFd}, 98},  // known failure, issue 15: holes 98 spurious 0 depth 0
       {{"far", Method::NewtonFd}, 43},  // known failure, issue 15: holes 43 spurious 0 depth 0
@@ -52,8 +49,6 @@ const std::map<Key, long>& recorded() {
       {{"parallelepiped", Method::NewtonFd}, 8},  // known failure, issue 15: holes 8 spurious 0 depth 0
       {{"prism", Method::NewtonFd}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
       {{"pyramid", Method::NewtonFd}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
-      {{"sphere-sector", Method::Auto}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
-      {{"sphere-sector", Method::March}, 1},  // known failure, issue 15: holes 0 spurious 0 depth 1
       {{"sphere-sector", Method::NewtonFd}, 167},  // known failure, issue 15: holes 167 spurious 0 depth 0
       {{"sphere-shell", Method::Auto}, 1},  // known failure, issue 13: holes 1 spurious 0 depth 0 (raster-newton)
       {{"sphere-shell", Method::RasterNewton}, 1},  // known failure, issue 13: holes 1 spurious 0 depth 0
