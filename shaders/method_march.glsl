@@ -17,7 +17,7 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   vec3 ruvw[kMaxRoots];
   int rdir[kMaxRoots];  // +1 entering, -1 leaving, 0 undecided (degenerate parametrization)
   int nroots = 0;
-  int nseeds = curved ? 5 : 1;
+  int nseeds = SOLID_SEEDS[solid];
   for (int face = 0; face < 6; ++face) {
     if (!face_may_hit(solid, face, P, D)) continue;
     for (int k = 0; k < nseeds; ++k) {

@@ -9,14 +9,16 @@
 // lie inside a solid's bounds (ENDS_MAY_BE_INSIDE; llvmpipe pays for a branch on every pixel).
 
 // Roots this close in t (a touch, or one crossing found on two faces at their shared edge)
-// count as one crossing, whose partner newton then looks for.
+// count as one crossing, whose partner newton then looks for; on a short segment far from the
+// origin, at least the reach of the convergence test's residual (solve_face.glsl) in t.
 const float kLoneCrossing = 1e-5;
 
 Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   Hit h = no_hit();
   vec3 D = Q - P;
   bool curved = SOLID_CURVED[solid];
-  int nseeds = curved ? 5 : 1;
+  int nseeds = SOLID_SEEDS[solid];
+  float lone = max(kLoneCrossing, 1.6e-6 * (length(P) + length(Q)) / length(D));
   for (int face = 0; face < 6; ++face) {
     if (!face_may_hit(solid, face, P, D)) continue;
     for (int k = 0; k < nseeds; ++k) {
@@ -44,20 +46,27 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // Newton does not converge. The inside test just past (or before) the crossing tells, and
   // bisection finds the missed boundary. (Faceted solids skip it: every planar face has its
   // one root, and llvmpipe pays for a branch on every pixel.)
-  if (curved && h.hit && h.t_out - h.t_in <= kLoneCrossing) {
+  // A partner bisected to within `lone` of an end of the segment is that end: the segment
+  // starts (ends) inside, face -1.
+  if (curved && h.hit && h.t_out - h.t_in <= lone) {
     float eps = 1e-4 * (span.y - span.x);
     vec3 q = h.uvw_in;
     if (h.t_out + eps < span.y && inside_at(solid, P, D, h.t_out + eps, q, h.iterations)) {
       h.t_out = bisect_boundary(solid, P, D, h.t_out + eps, span.y, q, h.iterations);
       vec3 n;
-      h.face_out = march_face(solid, q, D, false, n);
+      h.face_out = h.t_out >= 1.0 - lone ? -1 : march_face(solid, q, D, false, n);
+      if (h.face_out < 0) h.t_out = 1.0;
       h.uvw_out = clamp(q, 0.0, 1.0);
       return h;
     }
     q = h.uvw_in;
     if (h.t_in - eps > span.x && inside_at(solid, P, D, h.t_in - eps, q, h.iterations)) {
       h.t_in = bisect_boundary(solid, P, D, h.t_in - eps, span.x, q, h.iterations);
-      h.face_in = march_face(solid, q, D, true, h.normal);
+      h.face_in = h.t_in <= lone ? -1 : march_face(solid, q, D, true, h.normal);
+      if (h.face_in < 0) {
+        h.t_in = 0.0;
+        h.normal = -normalize(D);
+      }
       h.uvw_in = clamp(q, 0.0, 1.0);
       return h;
     }
@@ -96,15 +105,16 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // that ends inside leaves it at 1, whatever crossings Newton found between (a lone one, or on
   // a non-convex solid an exit and a re-entry); with neither, a lone crossing is a touch. The
   // ends themselves are tested (a point between may be inside while a crossing was missed).
+  // An end where a crossing was found (the segment ends on a face) keeps that crossing.
   vec3 p = h.uvw_in;
-  if (span.x <= 0.0 && inside_at(solid, P, D, 0.0, p, h.iterations)) {
+  if (span.x <= 0.0 && h.t_in > lone && inside_at(solid, P, D, 0.0, p, h.iterations)) {
     h.t_in = 0.0;
     h.face_in = -1;
     h.uvw_in = p;
     h.normal = -Dn;
   }
   p = h.uvw_out;
-  if (span.y >= 1.0 && inside_at(solid, P, D, 1.0, p, h.iterations)) {
+  if (span.y >= 1.0 && h.t_out < 1.0 - lone && inside_at(solid, P, D, 1.0, p, h.iterations)) {
     h.t_out = 1.0;
     h.face_out = -1;
     h.uvw_out = p;

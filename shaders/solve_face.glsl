@@ -91,7 +91,9 @@ vec3 face_seed(int k, vec2 span) {
   if (k == 1) return vec3(0.5, 0.5, span.x);
   if (k == 2) return vec3(0.5, 0.5, span.y);
   if (k == 3) return vec3(0.15, 0.15, mid);
-  return vec3(0.85, 0.85, mid);
+  if (k == 4) return vec3(0.85, 0.85, mid);
+  if (k == 5) return vec3(0.15, 0.85, mid);
+  return vec3(0.85, 0.15, mid);
 }
 
 // How P + t D crosses a face at a root: +1 entering, -1 leaving, 0 undecided (a collapsed

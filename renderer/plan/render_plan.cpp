@@ -114,7 +114,11 @@ Program build_program(const std::vector<Solid>& solids, const std::vector<const 
   if (any_curved) {
     f.curved_flags = true;
     f.face_bounds = true;
-    for (const FaceAnalysis* a : faces) f.curved.push_back(!a->convex_faceted);
+    for (const FaceAnalysis* a : faces) {
+      f.curved.push_back(!a->convex_faceted);
+      f.collapsed.push_back(std::any_of(std::begin(a->face_degenerate), std::end(a->face_degenerate),
+                                        [](bool d) { return d; }));
+    }
   }
   std::vector<double> planes;
   std::vector<int> plane_faces;

@@ -143,6 +143,13 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
     out += "// Solids with a curved face (more Newton seeds).\nconst bool SOLID_CURVED[" + ns + "] = bool[](";
     for (std::size_t i = 0; i < solids.size(); ++i)
       out += std::string(i ? ", " : "") + (features.curved[i] ? "true" : "false");
+    out += ");\n";
+    out += "// Newton seeds per face (solve_face.glsl face_seed): 1 on a convex faceted solid, 7 where a\n"
+           "// face collapses (a pole, an axis), else 5.\nconst int SOLID_SEEDS[" + ns + "] = int[](";
+    for (std::size_t i = 0; i < solids.size(); ++i) {
+      const bool collapsed = i < features.collapsed.size() && features.collapsed[i];
+      out += std::string(i ? ", " : "") + (!features.curved[i] ? "1" : collapsed ? "7" : "5");
+    }
     out += ");\n\n";
   }
   if (!features.hull_solids.empty()) {

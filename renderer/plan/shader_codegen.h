@@ -33,8 +33,11 @@ struct ShaderFeatures {
   bool planes = false;        // face-plane arrays with per-solid ranges
   bool fp64 = false;          // planes: clip in double (real = double)
   std::vector<std::size_t> plane_counts;  // planes per solid
-  bool curved_flags = false;  // SOLID_CURVED[] constants
+  bool curved_flags = false;  // SOLID_CURVED[] and SOLID_SEEDS[] constants
   std::vector<bool> curved;
+  /// Per solid: a face collapses to an edge or a point (a pole, an axis), where Newton's
+  /// basins are small: newton and march seed each face at 7 points there, 5 elsewhere.
+  std::vector<bool> collapsed;
   /// Per solid, the method tracing it, when one program runs several (auto's per-solid
   /// choice): each method file is included with its entry points renamed, trace() loops over
   /// each method's solids (SOLID_GROUPS) and method_normal dispatches on SOLID_METHOD[s].
