@@ -2,10 +2,11 @@
 // what went wrong in tests/peer/missed_crossings.json): a fold of the outer sphere whose exit
 // no raster-newton fragment reached, a grown border whose seed converged to the crossing
 // beyond the border, march deciding "ends inside" from a point between, newton finding no
-// crossing on a segment that starts inside, and newton's entry found twice at an edge while
-// the exit was missed. Each must now agree with the Embree peer on every ray (pixel rays of
-// the scene's camera and the listed segments). Before the fixes each case failed here: 1, 3,
-// 1 (march, and auto which runs it), 1 and 1 wrong rays.
+// crossing on a segment that starts inside, newton's entry found twice at an edge while the
+// exit was missed, and a chord of the sphere sector between newton's five seeds. Each must now
+// agree with the Embree peer on every ray (pixel rays of the scene's camera and the listed
+// segments). Before the fixes each case failed here: 1, 3, 1 (march, and auto which runs it),
+// 1, 1 and 1 (newton) wrong rays.
 #include <cstdio>
 #include <fstream>
 
@@ -36,7 +37,7 @@ glm::dvec3 f32(const nlohmann::json& p) {
 
 TEST(MissedCrossings, EveryCaseAgreesWithThePeer) {
   const nlohmann::json all = cases();
-  ASSERT_EQ(all.size(), 5u);
+  ASSERT_EQ(all.size(), 6u);
   for (const nlohmann::json& c : all) {
     SCOPED_TRACE(c["name"].get<std::string>() + ": " + c["why"].get<std::string>());
     PeerScene ps;
