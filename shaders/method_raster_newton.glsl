@@ -17,6 +17,9 @@ flat in int v_collapsed;  // raster_newton.vert.glsl: 1 where the face collapses
 const int kPolishIterations = 16;  // a seed within the chord error converges in a few steps
 const float kGrazing = 0.25;        // |cos| of ray and normal below which the face may hold a second root near
 
+// The ray along D meets the face with normal n at a grazing angle (kGrazing).
+bool grazing(vec3 n, vec3 D) { return abs(dot(n, D)) < kGrazing * length(n) * length(D); }
+
 uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthest (GL_GREATER)
 // The solid this draw rasterizes (the vertex stage's v_solid): a uniform, so the dispatch on it
 // (solid_eval's switch, SOLID_HULL) is uniform; llvmpipe runs every side of a branch on a
@@ -94,7 +97,7 @@ void polish_fragment(vec3 P, vec3 Q) {
   // the surface twice, and the seed of a grown border may reach the crossing beyond the border
   // while the other lies inside): newton's search on this face (its five seeds over the bounds
   // span) decides, as for newton itself.
-  bool grazing_outside = converged && !found && abs(dot(n, D)) < kGrazing * length(n) * length(D);
+  bool grazing_outside = converged && !found && grazing(n, D);
   if (!found && (v_collapsed != 0 || grazing_outside) && solid_span(u_solid, P, Q, span)) {
     found = search_face(P, D, span, found, seed, false, root, n, iterations);
   }
@@ -105,7 +108,7 @@ void polish_fragment(vec3 P, vec3 Q) {
   // polish), and the pass keeps the nearest or the farthest root found. Newton from every one
   // of those seeds may still reach the same crossing of the pair: a sixth seed, the rasterized
   // one mirrored away from the polished root, lies on the other side of the fold.
-  if (abs(dot(n, D)) < kGrazing * length(n) * length(D) && solid_span(u_solid, P, Q, span)) {
+  if (grazing(n, D) && solid_span(u_solid, P, Q, span)) {
     search_face(P, D, span, true, 2.0 * seed - root, true, root, n, iterations);
   }
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
