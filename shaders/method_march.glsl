@@ -108,6 +108,35 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       --nroots;
     }
   }
+  // Two crossings in a row in the same direction (two exits, two entries) have a crossing
+  // between them that Newton missed — a short chord across a corner of the annular sector:
+  // back in through the inner wall and out through a side face 4e-4 later, the re-entry between
+  // two seeds — or one of them is spurious. Just before the second exit (just after the first
+  // entry) the segment is inside when one was missed, outside just after the first exit (just
+  // before the second entry); bisection on the inside test finds it. Otherwise the walk decides.
+  for (int j = 0; j + 1 < nroots && nroots < kMaxRoots; ++j) {
+    if (rdir[j] == 0 || rdir[j] != rdir[j + 1] || rt[j + 1] - rt[j] <= 2.0 * eps) continue;
+    bool exits = rdir[j] < 0;
+    float t_inside = exits ? rt[j + 1] - eps : rt[j] + eps;
+    float t_outside = exits ? rt[j] + eps : rt[j + 1] - eps;
+    vec3 q = ruvw[exits ? j + 1 : j];
+    vec3 q_out = ruvw[exits ? j : j + 1];
+    if (!inside_at(solid, P, D, t_inside, q, h.iterations) || inside_at(solid, P, D, t_outside, q_out, h.iterations)) continue;
+    float t_missed = bisect_boundary(solid, P, D, t_inside, t_outside, q, h.iterations);
+    for (int k = nroots; k > j + 1; --k) {
+      rt[k] = rt[k - 1];
+      rface[k] = rface[k - 1];
+      ruvw[k] = ruvw[k - 1];
+      rdir[k] = rdir[k - 1];
+    }
+    vec3 n;
+    rt[j + 1] = t_missed;
+    rface[j + 1] = march_face(solid, q, D, exits, n);
+    ruvw[j + 1] = clamp(q, 0.0, 1.0);
+    rdir[j + 1] = exits ? 1 : -1;
+    ++nroots;
+    ++j;
+  }
   // 2. Fast path: every root's crossing direction is known and they alternate (leave first
   //    when the segment starts inside): the intervals follow from the roots alone.
   bool alternating = nroots > 0;

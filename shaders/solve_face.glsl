@@ -106,6 +106,17 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
   return decided ? (along > 0.0 ? 1 : -1) : 0;
 }
 
+// crossing_direction on a planar face, from the face's centre: its normal and inward direction
+// are the same everywhere, and where the parametrization collapses (a tetrahedron's vertex B,
+// v = w = 0) they are decided there though not at the root.
+int planar_crossing_direction(int solid, int face, vec3 D) {
+  mat3 dM;
+  solid_eval(solid, face_uvw(face, vec2(0.5)), dM);
+  vec3 a, b;
+  face_columns(dM, face, a, b);
+  return crossing_direction(cross(a, b), inward_direction(dM, face), D);
+}
+
 // Whether a converged root of `face` counts: inside the watertight band (then clamped to
 // [0, 1]), or where the face collapses, a root whose clamped parameters give the same point.
 bool accept_root(int solid, int face, vec3 P, vec3 D, inout vec3 root) {

@@ -46,8 +46,13 @@ bool inside_at(int solid, vec3 P, vec3 D, float t, inout vec3 p, inout int itera
   vec3 q = p;
   mat3 dM;
   bool ok = invert_point(solid, P + t * D, q, dM, iterations);
-  if (!ok) {  // a cold start from the centre before calling it outside
-    q = vec3(0.5);
+  // Cold starts before calling it outside: the centre, then two points of the diagonal. Near a
+  // collapsed face (a pole's axis) Newton's first step from the centre can land across the
+  // collapse, where the Jacobian is singular, and then oscillate: from the centre it failed for
+  // 0.7 % of the points inside a sphere sector (all with w < 0.22, near its pole); from the
+  // three starts, for none of 3,000.
+  for (int k = 0; k < 3 && !ok; ++k) {
+    q = vec3(k == 0 ? 0.5 : (k == 1 ? 0.25 : 0.75));
     ok = invert_point(solid, P + t * D, q, dM, iterations);
   }
   if (!ok) return false;

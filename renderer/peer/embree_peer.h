@@ -9,8 +9,11 @@
 //   meshes, a Newton/LM polish of M(face; x, y) = P + t·(Q − P) from the triangle's
 //   parameters for tessellations (kept only when it converges near the mesh crossing);
 // - entries and exits come from the triangle's orientation (outward): runs of one kind at
-//   the same t (a crossing through a shared edge) count once, and the ray starts outside the
-//   box, so a segment that starts inside gets t_in = 0 by parity, not by a guess.
+//   the same t (a crossing through a shared edge) count once — the same t within rounding
+//   when both are on the true face, within the tessellation's error when either is a mesh t
+//   (a polish that failed), so a chord shorter than that error between two polished crossings
+//   (across a curved corner) is a chord, not a touch — and the ray starts outside the box, so
+//   a segment that starts inside gets t_in = 0 by parity, not by a guess.
 #include <memory>
 #include <optional>
 #include <utility>

@@ -3,10 +3,13 @@
 // no raster-newton fragment reached, a grown border whose seed converged to the crossing
 // beyond the border, march deciding "ends inside" from a point between, newton finding no
 // crossing on a segment that starts inside, newton's entry found twice at an edge while the
-// exit was missed, and a chord of the sphere sector between newton's five seeds. Each must now
-// agree with the Embree peer on every ray (pixel rays of the scene's camera and the listed
-// segments). Before the fixes each case failed here: 1, 3, 1 (march, and auto which runs it),
-// 1, 1 and 1 (newton) wrong rays.
+// exit was missed, a chord of the sphere sector between newton's five seeds, a segment wholly
+// inside the sphere sector whose first inside test (from the centre) failed near the pole, a
+// short second interval of the annular sector whose re-entry Newton missed (two exits in a row,
+// march), and newton's reversed chord ulps outside a tetrahedron's vertex. Each must now agree
+// with the Embree peer on every ray (pixel rays of the scene's camera and the listed segments).
+// Before the fixes each case failed here: 1, 3, 1 (march, and auto which runs it), 1, 1, 1
+// (newton), 1 + 1 (march, auto), 1 (march) and 1 (newton) wrong rays.
 #include <cstdio>
 #include <fstream>
 
@@ -37,7 +40,7 @@ glm::dvec3 f32(const nlohmann::json& p) {
 
 TEST(MissedCrossings, EveryCaseAgreesWithThePeer) {
   const nlohmann::json all = cases();
-  ASSERT_EQ(all.size(), 6u);
+  ASSERT_EQ(all.size(), 9u);
   for (const nlohmann::json& c : all) {
     SCOPED_TRACE(c["name"].get<std::string>() + ": " + c["why"].get<std::string>());
     PeerScene ps;

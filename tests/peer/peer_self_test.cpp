@@ -1,11 +1,13 @@
 // The peer itself: against the exact oracle on faceted solids (segments that start inside
-// included), against the curvilinear reference on curved ones, and the judge on a broken
+// included), against the curvilinear reference on curved ones (and on a short chord across a
+// curved corner that the tessellation alone misses), and the judge on a broken
 // input (a deliberately shifted solid must come out wrong, not ambiguous).
 #include <cmath>
 #include <random>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "renderer/resolve/resolved_scene.h"
 #include "renderer/accuracy/trace.h"
@@ -15,6 +17,7 @@
 #include "renderer/peer/peer_judge.h"
 #include "renderer/peer/peer_scenes.h"
 #include "renderer/reference/curved_reference.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps::peer {
 namespace {
@@ -81,6 +84,30 @@ TEST(EmbreePeer, AgreesWithTheCurvilinearReferenceOnCurvedSolids) {
     starts_inside += expect_matches(ps, reference_intersect(ps.scene.solids[0], ps.segments), 1e-8);
   }
   EXPECT_GT(starts_inside, 20);
+}
+
+TEST(EmbreePeer, FindsAShortChordAcrossACurvedCorner) {
+  // A pixel ray of the peer bench (seed 1) that cuts a corner of an annular sector: a chord
+  // 8.3e-5 long (4 tau) that every GLSL method and the curvilinear reference find. The peer
+  // polished both crossings onto the true faces but merged them as one crossing through a
+  // shared edge (a touch), because they lay within twice its chord tolerance (3.4e-5, the
+  // window for mesh t's); polished crossings now merge only within rounding.
+  const Solid solid = parse_solid(nlohmann::json::parse(R"json({"points": {"O": [0.25, 2.25, 0.25],
+      "X": [-1.1613253355026245, 1.004433035850525, 0.610899806022644],
+      "Y": [0.6971641182899475, 2.005790948867798, 1.1558338403701782],
+      "Z": [-0.24401290714740753, 2.933833360671997, 0.6782277822494507]},
+      "weights": {"X": "(1+v)*cos(u*pi/2)", "Y": "(1+v)*sin(u*pi/2)", "Z": "w"}})json"),
+                                  "solid", 0);
+  const Segment s{{1.54174805, 3.25622463, 2.35348177}, {-0.905584991, -1.47657812, -0.783970475}};
+  const EmbreePeer peer(solid);
+  const PeerAnswer a = peer.trace(s);
+  const SegmentHit ref = reference_intersect(solid, {s})[0];
+  ASSERT_TRUE(ref.hit);
+  ASSERT_EQ(a.intervals.size(), 1u);
+  EXPECT_EQ(a.defects, 0);
+  EXPECT_NEAR(a.intervals[0].first, ref.t_in, 1e-9);
+  EXPECT_NEAR(a.intervals[0].second, ref.t_out, 1e-9);
+  EXPECT_GT((ref.t_out - ref.t_in) * glm::length(s.q - s.p), 4e-5);
 }
 
 TEST(EmbreePeer, FindsEveryIntervalOfANonConvexSolid) {
