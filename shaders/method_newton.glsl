@@ -18,7 +18,6 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   vec3 D = Q - P;
   bool curved = SOLID_CURVED[solid];
   int nseeds = SOLID_SEEDS[solid];
-  int dir_in = 0, dir_out = 0;  // crossing directions of the first and last roots (+1 entering)
   float lone = max(kLoneCrossing, 1.6e-6 * (length(P) + length(Q)) / length(D));
   for (int face = 0; face < 6; ++face) {
     if (!face_may_hit(solid, face, P, D)) continue;
@@ -28,19 +27,15 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
       // A root on a face whose plane holds the ray is a point of the chord, not a crossing:
       // the crossings are on the neighbouring faces (or the segment ends on the face).
       if (length(n) > 0.0 && abs(dot(n, D)) <= 1e-6 * length(n) * length(D)) continue;
-      int dir = crossing_direction(n, inward, D);
-      if (dir == 0 && !curved) dir = planar_crossing_direction(solid, face, D);
       if (dot(n, D) > 0.0) n = -n;  // against the ray at the entry
       h.hit = true;
       if (r.z < h.t_in) {
-        dir_in = dir;
         h.t_in = r.z;
         h.face_in = face;
         h.uvw_in = face_uvw(face, r.xy);
         h.normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
       }
       if (r.z > h.t_out) {
-        dir_out = dir;
         h.t_out = r.z;
         h.face_out = face;
         h.uvw_out = face_uvw(face, r.xy);
@@ -50,11 +45,22 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // A chord within `lone` that leaves first and enters last is a ray passing just outside a
   // vertex or an edge: the watertight band accepts each face's root a little beyond its border,
   // in the order of the face planes the ray crosses there (out of one before into the next).
-  // A ray through the corner crosses them the other way round.
-  if (h.hit && h.t_out - h.t_in <= lone && dir_in < 0 && dir_out > 0) {
-    int iterations = h.iterations;
-    h = no_hit();
-    h.iterations = iterations;
+  // A ray through the corner crosses them the other way round. The directions are computed
+  // here only, at the two roots (a planar face: at its centre, where its parametrization does
+  // not collapse), in one loop: llvmpipe pays for state kept through the search above and for
+  // every inlined copy of solid_eval, on every pixel.
+  if (h.hit && h.t_out - h.t_in <= lone && h.face_in != h.face_out) {
+    int dir_in = 0, dir_out = 0;
+    for (int e = 0; e < 2; ++e) {
+      int face = e == 0 ? h.face_in : h.face_out;
+      int dir = face_crossing_direction(solid, face, curved ? (e == 0 ? h.uvw_in : h.uvw_out) : face_uvw(face, vec2(0.5)), D);
+      if (e == 0) dir_in = dir; else dir_out = dir;
+    }
+    if (dir_in < 0 && dir_out > 0) {
+      int iterations = h.iterations;
+      h = no_hit();
+      h.iterations = iterations;
+    }
   }
   // One crossing on a curved solid: its partner may sit where a face collapses (a pole), where
   // Newton does not converge. The inside test just past (or before) the crossing tells, and

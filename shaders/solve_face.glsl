@@ -106,12 +106,12 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
   return decided ? (along > 0.0 ? 1 : -1) : 0;
 }
 
-// crossing_direction on a planar face, from the face's centre: its normal and inward direction
-// are the same everywhere, and where the parametrization collapses (a tetrahedron's vertex B,
-// v = w = 0) they are decided there though not at the root.
-int planar_crossing_direction(int solid, int face, vec3 D) {
+// crossing_direction of `face` at the parameters `uvw` on it (a planar face's normal and inward
+// direction are the same everywhere: its centre decides where the parametrization collapses at
+// the root, as at a tetrahedron's vertex B, v = w = 0).
+int face_crossing_direction(int solid, int face, vec3 uvw, vec3 D) {
   mat3 dM;
-  solid_eval(solid, face_uvw(face, vec2(0.5)), dM);
+  solid_eval(solid, uvw, dM);
   vec3 a, b;
   face_columns(dM, face, a, b);
   return crossing_direction(cross(a, b), inward_direction(dM, face), D);
