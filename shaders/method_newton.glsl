@@ -45,7 +45,10 @@ Hit method_intersect(int solid, vec3 P, vec3 Q, vec2 span) {
   // A chord within `lone` that leaves first and enters last is a ray passing just outside a
   // vertex or an edge: the watertight band accepts each face's root a little beyond its border,
   // in the order of the face planes the ray crosses there (out of one before into the next).
-  // A ray through the corner crosses them the other way round. The directions are computed
+  // A ray through the corner crosses them the other way round. (Proved for a convex faceted
+  // solid; on a curved one it also drops an exit and re-entry closer than `lone` whose outer
+  // partners were missed, which newton's convex semantics would not report right either.)
+  // The directions are computed
   // here only, at the two roots (a planar face: at its centre, where its parametrization does
   // not collapse), in one loop: llvmpipe pays for state kept through the search above and for
   // every inlined copy of solid_eval, on every pixel.

@@ -106,9 +106,9 @@ int crossing_direction(vec3 normal, vec3 inward, vec3 D) {
   return decided ? (along > 0.0 ? 1 : -1) : 0;
 }
 
-// crossing_direction of `face` at the parameters `uvw` on it (a planar face's normal and inward
-// direction are the same everywhere: its centre decides where the parametrization collapses at
-// the root, as at a tetrahedron's vertex B, v = w = 0).
+// crossing_direction of `face` at the parameters `uvw` on it (on a planar face the normal's
+// direction and the side the solid lies on are the same everywhere, so its centre decides where
+// the parametrization collapses at a root, as at a tetrahedron's vertex B, v = w = 0).
 int face_crossing_direction(int solid, int face, vec3 uvw, vec3 D) {
   mat3 dM;
   solid_eval(solid, uvw, dM);

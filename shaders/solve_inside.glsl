@@ -52,6 +52,7 @@ bool inside_at(int solid, vec3 P, vec3 D, float t, inout vec3 p, inout int itera
   // 0.7 % of the points inside a sphere sector (all with w < 0.22, near its pole); from the
   // three starts, for none of 3,000.
   for (int k = 0; k < 3 && !ok; ++k) {
+    if (k == 0 && p == vec3(0.5)) continue;  // the warm start was the centre
     q = vec3(k == 0 ? 0.5 : (k == 1 ? 0.25 : 0.75));
     ok = invert_point(solid, P + t * D, q, dM, iterations);
   }

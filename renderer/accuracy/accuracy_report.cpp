@@ -121,7 +121,8 @@ nlohmann::json accuracy_json(const AccuracyReport& r) {
         {"rule", "a touch (chord <= depth_relative * solid diameter) counts as a miss; a mismatch is a hit/miss "
                  "disagreement, another solid, or |dt| * |Q-P| > depth_relative * solid diameter; it is ambiguous "
                  "only when the exact answer for the segment moved by eps = ambiguous_ulps * 2^-23 * S (404 "
-                 "perturbations: shifted, one end moved, tilted; S = max |coordinate| of the solid's vertices and "
+                 "perturbations: shifted, one end moved, tilted; 12 more tilted to cross at the method's entry and "
+                 "exit; S = max |coordinate| of the solid's vertices and "
                  "the segment's endpoints) agrees with the method, else wrong"}}},
       {"coverage",
        {{"pixels", t.segments},

@@ -35,9 +35,15 @@ ReferenceFn exact_reference(const std::vector<Solid>& solids) {
 
 namespace {
 constexpr int kTilts = 64;  // crossing points of the tilted perturbations: t = k / kTilts
+
+// The ends moved to opposite sides, P by a·d and Q by −b·d with a, b ≤ 1, so a segment that
+// lay in a plane crosses it at c = a / (a + b).
+Segment tilted(const Segment& s, const glm::dvec3& d, double c) {
+  return {s.p + d * std::min(1.0, c / (1.0 - c)), s.q - d * std::min(1.0, (1.0 - c) / c)};
+}
 }  // namespace
 
-std::vector<Segment> perturbed_segments(const Segment& segment, double epsilon) {
+std::vector<Segment> perturbed_segments(const Segment& segment, double epsilon, const std::vector<double>& crossings) {
   std::vector<glm::dvec3> axes;
   for (int a = 0; a < 3; ++a)
     for (double sign : {1.0, -1.0}) {
@@ -54,13 +60,11 @@ std::vector<Segment> perturbed_segments(const Segment& segment, double epsilon) 
     if (k >= 6) continue;
     out.push_back({segment.p + d, segment.q});  // one end moved
     out.push_back({segment.p, segment.q + d});
-    // Tilted: the ends moved to opposite sides, P by a·d and Q by −b·d with a, b ≤ 1, so a
-    // segment that lay in a plane crosses it at c = a / (a + b), for c = 1/64 … 63/64.
-    for (int k = 1; k < kTilts; ++k) {
-      const double c = double(k) / kTilts;
-      out.push_back({segment.p + d * std::min(1.0, c / (1.0 - c)), segment.q - d * std::min(1.0, (1.0 - c) / c)});
-    }
+    // Tilted to cross a plane the segment lay in at c = 1/64 … 63/64.
+    for (int k = 1; k < kTilts; ++k) out.push_back(tilted(segment, d, double(k) / kTilts));
   }
+  for (double c : crossings)  // after the 404, in the same order of axes
+    for (std::size_t k = 0; k < 6 && c > 0.0 && c < 1.0; ++k) out.push_back(tilted(segment, axes[k], c));
   return out;
 }
 
@@ -95,7 +99,11 @@ Comparison compare_hit(const SegmentHit& m, const SegmentHit& ref, const Segment
   for (const Polytope& p : polytopes) c.epsilon = std::max(c.epsilon, ambiguity_epsilon(p, segment, tol));
   c.verdict = Verdict::Wrong;
   if (c.non_finite || !reference_at) return c;
-  const std::vector<Segment> nearby = perturbed_segments(segment, c.epsilon);
+  // Tilted also to cross at the method's own entry and exit: a segment in a face plane can
+  // leave (enter) that plane's half-space anywhere along it, also between the 1/64 grid — next
+  // to the other crossing, where the grid's nearest tilt may already miss.
+  const std::vector<Segment> nearby =
+      perturbed_segments(segment, c.epsilon, m_hit ? std::vector<double>{m.t_in, m.t_out} : std::vector<double>{});
   const std::vector<SegmentHit> answers = reference_at(nearby);
   double in_lo = INFINITY, in_hi = -INFINITY, out_lo = INFINITY, out_hi = -INFINITY;
   bool status_agrees = false;

@@ -18,7 +18,8 @@ namespace tpps {
 /// - A mismatch is a hit/miss disagreement, a different solid, or both hit and |Δt_in| or
 ///   |Δt_out| times |Q − P| above depth_relative · the solid's diameter.
 /// - A mismatch is ambiguous only when the exact answer itself changes under perturbations
-///   of P and Q by ε (the oracle evaluated on 404 perturbed segments) and one of the perturbed
+///   of P and Q by ε (the oracle evaluated on 404 perturbed segments, and 12 more tilted to
+///   cross a plane the segment lies in at the method's entry and exit) and one of the perturbed
 ///   answers agrees with the method (for depth: its t lies within the perturbed answers'
 ///   range, widened by the depth tolerance); otherwise it is wrong, however close to an edge.
 struct Tolerance {
@@ -36,8 +37,9 @@ ReferenceFn exact_reference(const std::vector<Solid>& solids);
 /// Copies of `segment` with P and/or Q moved by at most `epsilon`: both ends shifted along
 /// ±x, ±y, ±z and the eight diagonals; along ±x, ±y, ±z also each end alone and the two ends
 /// to opposite sides, tilted so that the segment crosses any plane it lay in at t = k/64
-/// (404 segments).
-std::vector<Segment> perturbed_segments(const Segment& segment, double epsilon);
+/// (404 segments), and at each t of `crossings` in (0, 1) (six more each).
+std::vector<Segment> perturbed_segments(const Segment& segment, double epsilon,
+                                        const std::vector<double>& crossings = {});
 
 enum class Verdict { Agree, Ambiguous, Wrong };
 

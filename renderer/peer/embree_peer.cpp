@@ -220,8 +220,9 @@ PeerAnswer EmbreePeer::trace(const Segment& s) const {
   const double to = std::min(tb, 1.0);
   const double scale = std::max({mesh_.diameter, glm::length(s.p - I.centre), glm::length(s.q - I.centre)});
   // Two crossings closer than this in t are one (reported by several triangles): rounding
-  // apart when both are on the true face, the tessellation's error when either is a mesh t.
-  const double merge_true = 1e-9 * scale / len, merge_mesh = (1e-9 * scale + 2.0 * mesh_.chord_tolerance) / len;
+  // apart when both are on the true face (1e-7 of the scale: near a tangency the polish
+  // stops about √ε off), the tessellation's error when either is a mesh t.
+  const double merge_true = 1e-7 * scale / len, merge_mesh = (1e-9 * scale + 2.0 * mesh_.chord_tolerance) / len;
   std::vector<Event> events;
   for (const RawHit& h : I.crossings(s, ta, to)) {
     const auto& tri = mesh_.triangles[h.prim];

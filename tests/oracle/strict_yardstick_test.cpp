@@ -71,6 +71,29 @@ TEST(StrictYardstick, DecisionFloat32CannotMakeIsAmbiguous) {
   EXPECT_EQ(judge(hit(exact.t_in, exact.t_out + 0.1), s).verdict, Verdict::Wrong);
 }
 
+TEST(StrictYardstick, AnExitAnywhereAlongAFacePlaneIsAmbiguous) {
+  // The same segment 1e-9 inside the face y = 0: tilted, it leaves the face's half-space
+  // anywhere, also just after its entry — between the tilts' 1/64 grid, whose nearest tilt
+  // there already misses (a face-plane segment of `tpps stability --seed 2`: planes exited a
+  // pyramid at 0.4 where the grid's nearest hit left at 0.406). The method's own crossings are
+  // tilted to; an exit beyond the far face stays wrong.
+  const Judge judge;
+  const Segment s{{0.2, 1e-9, -1.0}, {0.2, 1e-9, 2.0}};
+  const SegmentHit exact = judge.exact({s})[0];
+  ASSERT_TRUE(exact.hit);
+  EXPECT_EQ(judge(hit(exact.t_in, exact.t_in + 0.004), s).verdict, Verdict::Ambiguous);
+  EXPECT_EQ(judge(hit(exact.t_out - 0.004, exact.t_out), s).verdict, Verdict::Ambiguous);
+  EXPECT_EQ(judge(hit(exact.t_in, exact.t_out + 0.004), s).verdict, Verdict::Wrong);
+  // Without the method's crossings among the tilts, the first is wrong (the check can fail).
+  const auto grid_only = [&](const std::vector<Segment>& segs) {
+    std::vector<SegmentHit> out = judge.exact(segs);
+    if (segs.size() > 404) out.resize(404);  // the extra tilts come last: drop their answers
+    return out;
+  };
+  EXPECT_EQ(compare_hit(hit(exact.t_in, exact.t_in + 0.004), exact, s, {judge.poly}, {}, grid_only).verdict,
+            Verdict::Wrong);
+}
+
 TEST(StrictYardstick, TouchEqualsMiss) {
   // Through the vertex (0, 0, 1) only: the exact chord has length 0.
   const Judge judge;
@@ -82,8 +105,8 @@ TEST(StrictYardstick, TouchEqualsMiss) {
 
 TEST(StrictYardstick, PerturbedSegmentsMoveByEpsilon) {
   const Segment s{{0, 0, 0}, {1, 0, 0}};
-  const auto nearby = perturbed_segments(s, 1e-3);
-  EXPECT_EQ(nearby.size(), 404u);
+  const auto nearby = perturbed_segments(s, 1e-3, {0.3, 1.0});
+  EXPECT_EQ(nearby.size(), 410u);  // t = 1 is no crossing inside the segment
   for (const Segment& n : nearby) {
     EXPECT_LE(glm::length(n.p - s.p), 1e-3 * (1 + 1e-12));
     EXPECT_LE(glm::length(n.q - s.q), 1e-3 * (1 + 1e-12));

@@ -91,7 +91,7 @@ TEST(EmbreePeer, FindsAShortChordAcrossACurvedCorner) {
   // 8.3e-5 long (4 tau) that every GLSL method and the curvilinear reference find. The peer
   // polished both crossings onto the true faces but merged them as one crossing through a
   // shared edge (a touch), because they lay within twice its chord tolerance (3.4e-5, the
-  // window for mesh t's); polished crossings now merge only within rounding.
+  // window for mesh t's); polished crossings now merge only within 1e-7 of the scale.
   const Solid solid = parse_solid(nlohmann::json::parse(R"json({"points": {"O": [0.25, 2.25, 0.25],
       "X": [-1.1613253355026245, 1.004433035850525, 0.610899806022644],
       "Y": [0.6971641182899475, 2.005790948867798, 1.1558338403701782],

@@ -105,11 +105,12 @@ TEST(RasterNewton, CylinderCurvatureBound) {
   EXPECT_NEAR(k[1], 0.0, 1e-12);
 }
 
-// Spurious pixels raster-newton keeps that newton drops (recorded, known failure, issue 15):
+// Spurious pixels of raster-newton where newton has none (recorded, known failure, issue 15):
 // a ray just outside an edge where two faces meet gets a root of each face a little beyond its
 // border (the watertight band), leaving the first face before entering the second; newton, which
 // sees both roots of a pixel, calls that reversed chord a miss, while raster-newton's entry and
-// exit passes see one root each. Measured when newton learned it; the counts can only go down.
+// exit passes see one root each. raster-newton's own count, measured when newton learned it: it
+// may stay at it, or at newton's, whichever is larger.
 long reversed_chords(const std::string& scene) {
   static const std::map<std::string, long> known = {
       {"sphere-sector 640x480", 2}, {"multi-solid 400x300", 1}, {"behind 160x120", 1}};
@@ -142,7 +143,7 @@ TEST(RasterNewton, MatchesTheReferenceOnCurvedExamples) {
                   newton.depth_off, newton.t_error.max);
       EXPECT_GT(r.hits_reference, r.pixels / 20);
       EXPECT_EQ(r.holes, 0);
-      EXPECT_LE(r.spurious, newton.spurious + reversed_chords(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h)));
+      EXPECT_LE(r.spurious, std::max(newton.spurious, reversed_chords(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h))));
       EXPECT_LE(r.depth_off, newton.depth_off);
       EXPECT_LE(r.t_error.max, std::max(1e-6, 2.0 * newton.t_error.max));
       if (w == 160 && std::string(name) != "twisted-prism") expect_exact(r);
@@ -222,7 +223,7 @@ TEST(RasterNewton, AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes) {
       EXPECT_GT(r.hits_reference, r.pixels / 20);
       EXPECT_EQ(r.holes, 0);
       EXPECT_EQ(r.depth_off, 0);  // |Δt|·|Q−P| within the tolerance of compare.h (float32 on both paths)
-      EXPECT_LE(r.spurious, newton.spurious + reversed_chords(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h)));
+      EXPECT_LE(r.spurious, std::max(newton.spurious, reversed_chords(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h))));
     }
 }
 
