@@ -101,6 +101,18 @@ void polish_fragment(vec3 P, vec3 Q) {
   if (!found && (v_collapsed != 0 || grazing_outside) && solid_span(u_solid, P, Q, span)) {
     found = search_face(P, D, span, found, seed, false, root, n, iterations);
   }
+  // The exit pass: a polish that converged to the face's other crossing of the ray outside the
+  // face (the seed nearer that one) gets one more try from the seed mirrored away from it.
+  if (!found && converged && u_raster_pass == 1) {
+    vec3 r2, n2, inward2;
+    if (newton_face_steps(u_solid, v_face, P, D, 2.0 * seed - root, true, min(u_max_iterations, kPolishIterations),
+                          r2, n2, inward2, iterations) &&
+        accept_root(u_solid, v_face, P, D, r2)) {
+      root = r2;
+      n = n2;
+      found = true;
+    }
+  }
   if (!found) discard;
   // Near a silhouette of the face the ray meets it twice, and both crossings may lie over one
   // chord triangle, whose plane seeds only one of them: a grazing root sends the fragment to

@@ -160,7 +160,10 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const std::vector<
   // programs differ.
   const float far_depth[2] = {1.0f, 0.0f};
   gl_.ClearBufferfi(GL_DEPTH_STENCIL, 0, far_depth[0], 0);
-  for (int pass = 0; pass < 2 && !stop_requested(stop); ++pass) {
+  // The exit pass writes only t_out, the exit's parameters and face and the first interval's
+  // end: a request that reads none of them (a PNG, Z alone) draws the entry pass alone.
+  const int passes = (plan.outputs & (kOutDepth | kOutExit | kOutIntervals)) != 0 ? 2 : 1;
+  for (int pass = 0; pass < passes && !stop_requested(stop); ++pass) {
     for (GLuint program : programs) {  // which root a fragment keeps (raster-newton)
       const GLint pass_loc = gl_.GetUniformLocation(program, shader::kRasterPass);
       if (pass_loc < 0) continue;

@@ -33,10 +33,10 @@ using Key = std::pair<std::string, Method>;
 // and the fixes for missed crossings (before them: newton 1 on the annulus, a root missed where
 // a face collapses; march and auto 1 depth on the sphere sector, an "ends inside" decided at a
 // point between instead of at the end):
-// - raster-newton (and so auto): one pixel on the shell whose ray enters through face u=1 at
-//   w = 0.991 and leaves through the outer sphere 0.024 later: no fragment of face w=1 at that
-//   pixel polishes to the exit (its growth band seeds off the surface there), so the chord is
-//   a touch.
+// Until the exit pass retried a polish that converged to the face's other crossing from the
+// mirrored seed, raster-newton (and so auto) had one pixel on the shell whose ray enters
+// through face u=1 at w = 0.991 and leaves through the outer sphere 0.024 later: no fragment of
+// face w=1 at that pixel polished to the exit, so the chord was a touch.
 // - newton-fd: segments that end inside miss (the paper's single root), pixel holes on every
 //   curved solid, and tiny solids (its absolute Δ = 1e-3).
 const std::map<Key, long>& recorded() {
@@ -50,8 +50,6 @@ const std::map<Key, long>& recorded() {
       {{"prism", Method::NewtonFd}, 5},  // known failure, issue 15: holes 5 spurious 0 depth 0
       {{"pyramid", Method::NewtonFd}, 3},  // known failure, issue 15: holes 3 spurious 0 depth 0
       {{"sphere-sector", Method::NewtonFd}, 167},  // known failure, issue 15: holes 167 spurious 0 depth 0
-      {{"sphere-shell", Method::Auto}, 1},  // known failure, issue 13: holes 1 spurious 0 depth 0 (raster-newton)
-      {{"sphere-shell", Method::RasterNewton}, 1},  // known failure, issue 13: holes 1 spurious 0 depth 0
       {{"sphere-shell", Method::NewtonFd}, 107},  // known failure, issue 15: holes 107 spurious 0 depth 0
       {{"tetrahedron", Method::NewtonFd}, 1},  // known failure, issue 15: holes 1 spurious 0 depth 0
       {{"tiny", Method::NewtonFd}, 113},  // known failure, issue 15: holes 113 spurious 0 depth 0
