@@ -161,7 +161,8 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const std::vector<
   const float far_depth[2] = {1.0f, 0.0f};
   gl_.ClearBufferfi(GL_DEPTH_STENCIL, 0, far_depth[0], 0);
   // The exit pass writes only t_out, the exit's parameters and face and the first interval's
-  // end: a request that reads none of them (a PNG, Z alone) draws the entry pass alone.
+  // end: a request that reads none of them (every image: no PNG or EXR channel holds them)
+  // draws the entry pass alone; traces that read them (accuracy, peer, bench) draw both.
   const int passes = (plan.outputs & (kOutDepth | kOutExit | kOutIntervals)) != 0 ? 2 : 1;
   for (int pass = 0; pass < passes && !stop_requested(stop); ++pass) {
     for (GLuint program : programs) {  // which root a fragment keeps (raster-newton)

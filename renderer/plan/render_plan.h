@@ -61,7 +61,8 @@ struct RenderPlan {
   Method method = Method::NewtonFd;
   /// Ray methods draw their footprint polygon (or one full-viewport triangle) per tile; a
   /// rasterized method (tessellate, raster-newton) draws each solid s with `solid_vertices[s]`
-  /// vertices (uniform u_solid = s), in two depth passes (renderer/gl/driver_passes.cpp).
+  /// vertices (uniform u_solid = s), in a depth pass for the entry and, where `outputs` reads
+  /// the exit, one for the exit (renderer/gl/driver_passes.cpp).
   bool rasterized = false;
   std::vector<int> solid_vertices;
   /// Per solid: drawn in the entry pass only, its fragments writing the exit too
