@@ -50,17 +50,6 @@ struct Event {
   bool polished;  // t from the true face (hull planes, or a converged polish), not the mesh
 };
 
-// The parameters of a tessellation crossing: the triangle's corner parameters interpolated.
-glm::dvec3 seed_of(const PeerMesh& m, const RawHit& h) {
-  const auto& cu = m.parameters.corner_uvw[h.prim];
-  return (1.0 - h.u - h.v) * cu[0] + double(h.u) * cu[1] + double(h.v) * cu[2];
-}
-
-// How far in t a polish may move from the mesh crossing.
-double polish_window(const PeerMesh& m, const Segment& s, double scale) {
-  return (8.0 * m.chord_tolerance + 1e-9 * scale) / glm::length(s.q - s.p);
-}
-
 }  // namespace
 
 struct EmbreePeer::Impl {
@@ -107,22 +96,6 @@ struct EmbreePeer::Impl {
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     return rh;
-  }
-
-  // Every crossing Embree reports for the part [from, to] of the segment's line, each
-  // primitive once (a primitive referenced by several BVH leaves may be reported twice).
-  std::vector<RawHit> crossings(const Segment& s, double from, double to) const {
-    std::vector<RawHit> raw;
-    CollectContext cc;
-    rtcInitIntersectContext(&cc.context);
-    cc.context.filter = collect_all;
-    cc.hits = &raw;
-    RTCRayHit rh = local_ray(s, from, to);
-    rtcIntersect1(scene, &cc.context, &rh);
-    std::sort(raw.begin(), raw.end(), [](const RawHit& a, const RawHit& b) { return a.prim < b.prim; });
-    raw.erase(std::unique(raw.begin(), raw.end(), [](const RawHit& a, const RawHit& b) { return a.prim == b.prim; }),
-              raw.end());
-    return raw;
   }
 
   // Newton/LM on M(face; x, y) = P + t·d from the seed; hops to the neighbouring face when
@@ -218,13 +191,25 @@ PeerAnswer EmbreePeer::trace(const Segment& s) const {
   double ta, tb;
   if (len == 0.0 || !I.clip(s, ta, tb) || tb < 0.0 || ta > 1.0) return out;
   const double to = std::min(tb, 1.0);
+  std::vector<RawHit> raw;
+  CollectContext cc;
+  rtcInitIntersectContext(&cc.context);
+  cc.context.filter = collect_all;
+  cc.hits = &raw;
+  RTCRayHit rh = I.local_ray(s, ta, to);
+  rtcIntersect1(I.scene, &cc.context, &rh);
+  // A primitive referenced by several BVH leaves may be reported more than once.
+  std::sort(raw.begin(), raw.end(), [](const RawHit& a, const RawHit& b) { return a.prim < b.prim; });
+  raw.erase(std::unique(raw.begin(), raw.end(), [](const RawHit& a, const RawHit& b) { return a.prim == b.prim; }),
+            raw.end());
+
   const double scale = std::max({mesh_.diameter, glm::length(s.p - I.centre), glm::length(s.q - I.centre)});
   // Two crossings closer than this in t are one (reported by several triangles): rounding
   // apart when both are on the true face (1e-7 of the scale: near a tangency the polish
   // stops about √ε off), the tessellation's error when either is a mesh t.
   const double merge_true = 1e-7 * scale / len, merge_mesh = (1e-9 * scale + 2.0 * mesh_.chord_tolerance) / len;
   std::vector<Event> events;
-  for (const RawHit& h : I.crossings(s, ta, to)) {
+  for (const RawHit& h : raw) {
     const auto& tri = mesh_.triangles[h.prim];
     const glm::dvec3 a = mesh_.vertices[tri[0]], b = mesh_.vertices[tri[1]], c = mesh_.vertices[tri[2]];
     const glm::dvec3 n = glm::cross(b - a, c - a);
@@ -233,8 +218,11 @@ PeerAnswer EmbreePeer::trace(const Segment& s) const {
     double t = glm::dot(n, a - s.p) / denom;
     bool polished = true;
     if (!mesh_.exact) {
+      const auto& cu = mesh_.parameters.corner_uvw[h.prim];
+      const glm::dvec3 seed = (1.0 - h.u - h.v) * cu[0] + double(h.u) * cu[1] + double(h.v) * cu[2];
+      const double window = (8.0 * mesh_.chord_tolerance + 1e-9 * scale) / len;
       double tp = t;
-      polished = I.polish(mesh_.parameters.face[h.prim], seed_of(mesh_, h), s, tp, polish_window(mesh_, s, scale), scale);
+      polished = I.polish(mesh_.parameters.face[h.prim], seed, s, tp, window, scale);
       if (polished)
         t = tp;
       else
@@ -246,13 +234,13 @@ PeerAnswer EmbreePeer::trace(const Segment& s) const {
   // Crossings at one t (within the merge window) form a cluster: a crossing through an edge
   // or vertex shared by triangles is reported by each of them. A cluster with more entries
   // than exits enters, more exits leaves, as many of both touches (no change).
+  auto merge = [&](const Event& a, const Event& b) { return a.polished && b.polished ? merge_true : merge_mesh; };
   bool inside = false;
   double start = 0.0;
   std::vector<std::pair<double, double>> all;
   for (std::size_t i = 0; i < events.size();) {
     std::size_t j = i;
     int net = 0;
-    auto merge = [&](const Event& a, const Event& b) { return a.polished && b.polished ? merge_true : merge_mesh; };
     while (j < events.size() && (j == i || events[j].t - events[j - 1].t <= merge(events[j - 1], events[j])))
       net -= events[j++].kind;
     const double t = events[i].t;
