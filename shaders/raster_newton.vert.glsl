@@ -19,6 +19,11 @@
 
 uniform int u_tessellation;  // N: quads per face side (the camera and u_solid: raster_clip.glsl)
 uniform vec2 u_grow[NUM_SOLIDS * 6];  // per solid and face: how far to grow, NDC x and y
+// Per solid and face: cells of an 8 x 8 grid over the face where every pixel ray leaves the
+// solid (x, y: bits of cells 0..31, 32..63; the entry pass skips them) or enters it (z, w: the
+// exit pass skips them); renderer/plan/raster_cull.h proves them per view.
+uniform ivec4 u_cull[NUM_SOLIDS * 6];
+uniform int u_raster_pass;  // 0: the entry pass, 1: the exit pass (method_raster_newton.glsl)
 
 out vec3 v_world;  // a point of the chord triangle's plane, interpolated: gives the seed's t
 out vec2 v_xy;     // the face parameters (x, y) there (extrapolated): the seed's (x, y)
@@ -173,6 +178,24 @@ int quad_collapses(int solid, int face, ivec2 q, float h) {
   return short_edge && area ? 1 : 0;
 }
 
+const int kCullCells = 8;  // renderer/plan/raster_cull.h
+
+// Quad q of an n x n grid over the face holds no root this pass keeps: every cell of u_cull it
+// overlaps is marked for the pass.
+bool quad_culled(int solid, int face, ivec2 q, int n) {
+  ivec4 mask = u_cull[solid * 6 + face];
+  ivec2 words = u_raster_pass == 0 ? mask.xy : mask.zw;
+  if (words == ivec2(0)) return false;
+  ivec2 lo = (q * kCullCells) / n, hi = ((q + 1) * kCullCells + n - 1) / n - 1;
+  for (int j = lo.y; j <= hi.y; ++j)
+    for (int i = lo.x; i <= hi.x; ++i) {
+      int bit = j * kCullCells + i;
+      int word = bit < 32 ? words.x : words.y;
+      if (((word >> (bit & 31)) & 1) == 0) return false;
+    }
+  return true;
+}
+
 void main() {
 #ifdef RASTER_HULLS
   if (SOLID_HULL[u_solid]) {
@@ -193,6 +216,13 @@ void main() {
   v_solid = solid;
   v_face = face;
   float h = 1.0 / float(n);
+  if (quad_culled(solid, face, q, n)) {  // both triangles, growth included: dropped
+    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+    v_xy = vec2(0.0);
+    v_world = vec3(0.0);
+    v_collapsed = 0;
+    return;
+  }
   if (r < 3) {  // the chord triangle
     v_xy = vec2(q + TRIANGLE_CORNERS[3 * tri + r]) * h;
     v_collapsed = quad_collapses(solid, face, q, h);

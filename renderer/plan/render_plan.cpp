@@ -8,6 +8,7 @@
 
 #include "renderer/core/error.h"
 #include "renderer/geometry/face_planes.h"
+#include "renderer/plan/raster_cull.h"
 #include "renderer/plan/raster_growth.h"
 #include "renderer/plan/shader_codegen.h"
 #include "renderer/plan/shader_interface.h"
@@ -364,7 +365,10 @@ RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const g
       plan.solid_vertices.push_back(hull ? kHullVertices : 6 * method_info(method).vertices_per_quad * n * n);
       plan.solid_entry_only.push_back(hull);
     }
-    if (method == Method::RasterNewton) u.push_back(floats("u_grow", 2, raster_growth_ndc(resolved, n)));
+    if (method == Method::RasterNewton) {
+      u.push_back(floats("u_grow", 2, raster_growth_ndc(resolved, n)));
+      u.push_back(ints("u_cull", 4, raster_cull_masks(resolved, stop)));
+    }
   }
   return plan;
 }

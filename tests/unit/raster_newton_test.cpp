@@ -150,6 +150,16 @@ TEST(RasterNewton, MatchesTheReferenceOnCurvedExamples) {
     }
 }
 
+TEST(RasterNewton, GridsAcrossTheCullCellsStayExact) {
+  // The culling masks (renderer/plan/raster_cull.h) mark cells of an 8 x 8 grid per face; a
+  // quad of N = 5 or 12 overlaps several cells, and is skipped only when all of them are marked.
+  for (int n : {5, 12})
+    for (const char* name : {"cylinder-sector", "sphere-sector"}) {
+      SCOPED_TRACE(std::string(name) + " N=" + std::to_string(n));
+      expect_exact(run_curved_accuracy(device(), raster_scene(name, 160, 120, n), Method::RasterNewton));
+    }
+}
+
 TEST(RasterNewton, CoarsestGridStaysExact) {
   // N = 2: chords far from the arcs, so the growth is wide and the seeds are far; still exact.
   for (const char* name : {"cylinder-sector", "sphere-sector"}) {

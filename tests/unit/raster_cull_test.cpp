@@ -1,0 +1,130 @@
+// raster-newton's culling masks (renderer/plan/raster_cull.h): every cell a mask marks holds
+// only crossings of the kind the pass skips, checked on a dense sample of each marked cell in
+// double; and the check itself catches masks proved for another eye.
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "renderer/expr/expr.h"
+#include "renderer/plan/raster_cull.h"
+#include "renderer/resolve/resolved_scene.h"
+#include "renderer/scene/scene_json.h"
+
+namespace tpps {
+namespace {
+
+nlohmann::json example(const std::string& name) {
+  std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/" + name + ".json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["method"] = "raster-newton";
+  return j;
+}
+
+// How the ray from `cam`'s eye (or along its forward) crosses `face` of `solid` at (x, y), in
+// double: +1 enters, -1 leaves, 0 undecided (a collapsed parametrization or a tangent ray).
+int crossing_at(const Solid& solid, int face, double x, double y, const ResolvedCamera& cam) {
+  const int fixed = face / 2, ax = face < 2 ? 1 : 0, ay = face < 4 ? 2 : 1;
+  double uvw[3];
+  uvw[fixed] = face & 1;
+  uvw[ax] = x;
+  uvw[ay] = y;
+  glm::dvec3 m(0.0), d[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};
+  for (std::size_t w = 0; w < solid.weights.size(); ++w) {
+    m += solid.points[w] * expr::eval(*solid.weights[w], uvw[0], uvw[1], uvw[2]);
+    for (int var = 0; var < 3; ++var)
+      d[var] += solid.points[w] * expr::eval(*expr::derivative(solid.weights[w], var), uvw[0], uvw[1], uvw[2]);
+  }
+  const glm::dvec3 n = glm::cross(d[ax], d[ay]);
+  const glm::dvec3 in = (face & 1) ? -d[fixed] : d[fixed];
+  const glm::dvec3 view = cam.projection == Projection::Orthographic ? cam.forward : m - cam.eye;
+  const double side = glm::dot(n, in), along = glm::dot(n, view);
+  if (std::abs(side) <= 1e-12 * glm::length(n) * glm::length(in)) return 0;
+  if (std::abs(along) <= 1e-12 * glm::length(n) * glm::length(view)) return 0;
+  return (side > 0) == (along > 0) ? 1 : -1;
+}
+
+bool marked(const std::vector<int>& masks, std::size_t solid, int face, int pass, int cell) {
+  const std::uint32_t word = static_cast<std::uint32_t>(masks[(solid * 6 + face) * 4 + 2 * pass + cell / 32]);
+  return (word >> (cell % 32)) & 1u;
+}
+
+struct Tally {
+  int marked[2] = {0, 0};  // cells, per pass
+  int cells = 0;
+  int violations = 0;      // samples of a marked cell that cross the other way
+};
+
+// Checks `masks` against the rays of `cam`: 9 x 9 samples per marked cell, borders included.
+Tally check(const ResolvedScene& r, const std::vector<int>& masks, const ResolvedCamera& cam) {
+  Tally t;
+  for (std::size_t s = 0; s < r.scene.solids.size(); ++s)
+    for (int face = 0; face < 6; ++face)
+      for (int cell = 0; cell < kCullCells * kCullCells; ++cell) {
+        ++t.cells;
+        for (int pass = 0; pass < 2; ++pass) {
+          if (!marked(masks, s, face, pass, cell)) continue;
+          ++t.marked[pass];
+          const int want = pass == 0 ? -1 : 1;  // the entry pass skips leaving crossings
+          for (int a = 0; a <= 8; ++a)
+            for (int b = 0; b <= 8; ++b) {
+              const double x = (cell % kCullCells + a / 8.0) / kCullCells, y = (cell / kCullCells + b / 8.0) / kCullCells;
+              if (crossing_at(r.scene.solids[s], face, x, y, cam) != want) ++t.violations;
+            }
+        }
+      }
+  return t;
+}
+
+TEST(RasterCull, MarkedCellsHoldOnlyTheCrossingsTheirPassSkips) {
+  for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism", "annulus-sector"})
+    for (const char* projection : {"perspective", "orthographic"}) {
+      SCOPED_TRACE(std::string(name) + ", " + projection);
+      nlohmann::json j = example(name);
+      if (std::string(projection) == "orthographic") {
+        j["camera"] = {{"eye", {7.0, -5.0, 6.0}}, {"target", {0.5, 0.5, 0.8}}, {"projection", "orthographic"}, {"height", 5.0}};
+      }
+      const ResolvedScene r = resolve_scene(parse_scene(j));
+      const std::vector<int> masks = raster_cull_masks(r);
+      ASSERT_EQ(masks.size(), r.scene.solids.size() * 6 * 4);
+      const Tally t = check(r, masks, r.camera);
+      EXPECT_EQ(t.violations, 0);
+      // Not vacuous: a closed solid turns about half its surface away in each pass (marked
+      // here: 110-256 cells of 384 for the entry pass, 56-184 for the exit pass).
+      EXPECT_GT(t.marked[0], t.cells / 4);
+      EXPECT_GT(t.marked[1], t.cells / 8);
+    }
+}
+
+TEST(RasterCull, TheCheckFindsMasksProvedForTheOppositeEye) {
+  // The same check fails on masks proved for the eye mirrored through the target: they mark
+  // the faces that turn towards the real eye.
+  const ResolvedScene r = resolve_scene(parse_scene(example("cylinder-sector")));
+  ResolvedScene mirrored = r;
+  mirrored.camera.eye = 2.0 * r.camera.target - r.camera.eye;
+  mirrored.camera.forward = -r.camera.forward;
+  const Tally t = check(r, raster_cull_masks(mirrored), r.camera);
+  EXPECT_GT(t.violations, 1000);
+}
+
+TEST(RasterCull, NothingIsMarkedOnACollapsedFaceOrAHull) {
+  // The cylinder sector's face v = 0 is its axis (every point (0, 0, 3w)): no normal, no
+  // direction. In a scene with a curved solid auto draws the tetrahedron as its hull (planes).
+  nlohmann::json j = example("cylinder-sector");
+  j["method"] = "auto";
+  j["solids"].push_back({{"preset", "tetrahedron"},
+                         {"points", {{"A", {3, 3, 0}}, {"B", {4, 3, 0}}, {"C", {3, 4, 0}}, {"D", {3, 3, 1}}}}});
+  const ResolvedScene r = resolve_scene(parse_scene(j));
+  ASSERT_EQ(r.solid_methods[0], Method::RasterNewton);
+  ASSERT_EQ(r.solid_methods[1], Method::Planes);
+  const std::vector<int> masks = raster_cull_masks(r);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(masks[2 * 4 + k], 0) << "face v=0, word " << k;
+  for (int k = 6 * 4; k < 12 * 4; ++k) EXPECT_EQ(masks[static_cast<std::size_t>(k)], 0) << "hull, int " << k;
+}
+
+}  // namespace
+}  // namespace tpps
