@@ -6,8 +6,9 @@
 // pixels the surface does not. The depth is the polished t, so the driver's two depth passes
 // (renderer/gl/driver_passes.cpp draw_rasterized, which sets u_raster_pass) keep the nearest root
 // (colour, entry, normal) and the farthest (exit), as for tessellate. Replaces main.glsl.
-// A solid of SOLID_HULL (certified convex faceted, drawn as its hull's facets) is traced by
-// the closed form instead (hull_fragment): planes_intersect, method_planes.glsl renamed.
+// A program of RASTER_HULLS (auto's certified convex faceted solids beside curved ones, drawn
+// as their hulls' facets by a program of their own) traces them by the closed form instead
+// (hull_fragment): planes_intersect, method_planes.glsl renamed.
 
 in vec3 v_world;
 in vec2 v_xy;
@@ -22,7 +23,7 @@ bool grazing(vec3 n, vec3 D) { return abs(dot(n, D)) < kGrazing * length(n) * le
 
 uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthest (GL_GREATER)
 // The solid this draw rasterizes (the vertex stage's v_solid): a uniform, so the dispatch on it
-// (solid_eval's switch, SOLID_HULL) is uniform; llvmpipe runs every side of a branch on a
+// (solid_eval's switch) is uniform; llvmpipe runs every side of a branch on a
 // varying it cannot prove uniform.
 uniform int u_solid;
 uniform int u_solid_id;  // its index in the scene (the solid channel): u_solid unless the scene's solids run in several programs
@@ -132,11 +133,8 @@ void polish_fragment(vec3 P, vec3 Q) {
 void main() {
   vec3 P, Q;
   fragment_segment(vec2(0.5), P, Q);
-#if defined(RASTER_HULLS_ONLY)
-  hull_fragment(P, Q);  // a program of hulls only: none of the polish is compiled in
-#elif defined(RASTER_HULLS)
-  if (SOLID_HULL[u_solid]) hull_fragment(P, Q);
-  else polish_fragment(P, Q);
+#ifdef RASTER_HULLS
+  hull_fragment(P, Q);  // a program of hulls only: the polish is never called
 #else
   polish_fragment(P, Q);
 #endif

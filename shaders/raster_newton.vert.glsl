@@ -14,8 +14,8 @@
 //   the edge grown by u_grow, and its fragments carry T's plane extended (the point of T's
 //   plane on the pixel's ray and its extrapolated parameters): a seed on T's sheet. Other
 //   rectangles are drawn with zero area (the rasterizer drops them).
-// A solid of SOLID_HULL (auto's choice for a certified convex faceted solid in a scene with a
-// curved one) is drawn as its hull instead: hull_vertex below.
+// A program of RASTER_HULLS (auto's certified convex faceted solids in a scene with a curved
+// one, a program of their own) draws each solid as its hull instead: hull_vertex below.
 
 uniform int u_tessellation;  // N: quads per face side (the camera and u_solid: raster_clip.glsl)
 uniform vec2 u_grow[NUM_SOLIDS * 6];  // per solid and face: how far to grow, NDC x and y
@@ -198,10 +198,8 @@ bool quad_culled(int solid, int face, ivec2 q, int n) {
 
 void main() {
 #ifdef RASTER_HULLS
-  if (SOLID_HULL[u_solid]) {
-    hull_vertex(u_solid, gl_VertexID);
-    return;
-  }
+  hull_vertex(u_solid, gl_VertexID);
+  return;
 #endif
   int n = u_tessellation;
   int per_face = kVerticesPerQuad * n * n;

@@ -154,7 +154,9 @@ Program build_program(const std::vector<Solid>& solids, const std::vector<const 
     }
     prog.uniforms.push_back(ints("u_plane_face", 1, std::move(plane_faces)));
   }
-  if (f.bounds || f.planes)  // what each solid's program can hit: its polytope, or its box
+  // What each solid's program can hit (its polytope, or its box), for the screen footprint of
+  // a ray method's tiles; a rasterized method draws its triangles instead.
+  if ((f.bounds || f.planes) && !method_info(method).rasterized)
     for (std::size_t i = 0; i < solids.size(); ++i)
       prog.hit_shapes.push_back(solid_methods[i] == Method::Planes ? polytope_corners(faces[i]->planes, bounds[i])
                                                                      : bounds[i].corners());

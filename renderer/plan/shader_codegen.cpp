@@ -153,12 +153,10 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
     out += ");\n\n";
   }
   if (!features.hull_solids.empty()) {
-    out += "// raster-newton: solids drawn as their hull and traced by the closed form (planes).\n#define RASTER_HULLS\n";
-    if (std::all_of(features.hull_solids.begin(), features.hull_solids.end(), [](bool b) { return b; }))
-      out += "#define RASTER_HULLS_ONLY\n";
-    out += "const bool SOLID_HULL[" + ns + "] = bool[](";
-    for (std::size_t i = 0; i < solids.size(); ++i) out += std::string(i ? ", " : "") + flag(features.hull_solids[i]);
-    out += ");\n\n";
+    // plan_groups gives the hulls a program of their own: a program is all hulls or none.
+    if (!std::all_of(features.hull_solids.begin(), features.hull_solids.end(), [](bool b) { return b; }))
+      throw InternalError("a raster-newton program mixes hull and polished solids");
+    out += "// raster-newton: solids drawn as their hulls and traced by the closed form (planes).\n#define RASTER_HULLS\n\n";
   }
   if (features.planes) {
     std::size_t total = 0;

@@ -44,9 +44,9 @@ struct ShaderFeatures {
   /// Empty: one method.
   std::vector<Method> solid_methods;
   /// raster-newton only: per solid, whether it is drawn as its hull and traced by the closed
-  /// form (auto's choice for a certified convex faceted solid beside a curved one): SOLID_HULL[]
-  /// and RASTER_HULLS in both stages (RASTER_HULLS_ONLY when every solid is one), and
-  /// method_planes.glsl as planes_intersect. Empty: none.
+  /// form (auto's choice for a certified convex faceted solid beside a curved one; plan_groups
+  /// puts them in a program of their own, so all are or none is): RASTER_HULLS in both stages,
+  /// and method_planes.glsl as planes_intersect. Empty: none.
   std::vector<bool> hull_solids;
 };
 

@@ -80,8 +80,7 @@ TEST(PerSolidAuto, RasterNewtonForTheCurvedOneAndTheFacetedOneAsItsHull) {
   EXPECT_NE(plan.fragment_source.find("const int NUM_SOLIDS = 1;"), std::string::npos);
   const RenderPlan& hulls = plan.more_programs[0];
   EXPECT_NE(hulls.fragment_source.find("planes_intersect"), std::string::npos);
-  EXPECT_NE(hulls.fragment_source.find("#define RASTER_HULLS_ONLY"), std::string::npos);
-  EXPECT_NE(hulls.fragment_source.find("const bool SOLID_HULL[1] = bool[](true)"), std::string::npos);
+  EXPECT_NE(hulls.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
   EXPECT_NE(hulls.vertex_source.find("hull_vertex"), std::string::npos);
   EXPECT_EQ(hulls.solid_vertices[0], 21 * 56);  // the hull: every corner triple, grown
   EXPECT_EQ(hulls.frame_origin, plan.frame_origin);  // one frame: the pixel rays rounded alike
