@@ -12,7 +12,8 @@ namespace tpps {
 /// Per face (0..5 = u=0, u=1, v=0, v=1, w=0, w=1): K ≥ sup |∂²M/∂d²| over the face and unit
 /// directions d of its free parameters (x, y), in world length per unit parameter squared.
 /// Certified: max(|M_xx|, |M_yy|) + |M_xy| from interval enclosures (expr/interval.h) of the
-/// symbolic second derivatives of the weights over 16 x 16 boxes of the face — a bound on all
+/// symbolic second derivatives of the weights over the 16 x 16 patches of the face (one
+/// evaluation with the culling's enclosures, face_patches.h) — a bound on all
 /// of the face, not on samples. A weight with kinks (abs, min, max, sign) bends where its
 /// second derivative does not say: the bound then holds only between the kinks. Infinite where
 /// a second derivative is unbounded (a pole, sqrt at 0). Memoized by the solid's content.

@@ -1,8 +1,10 @@
 #include "renderer/geometry/face_patches.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
+#include "renderer/expr/interval.h"
 #include "renderer/expr/tape.h"
 #include "renderer/geometry/solid_memo.h"
 
@@ -11,25 +13,88 @@ namespace tpps {
 namespace {
 using expr::Interval;
 using expr::Op;
+using Vec = std::array<Interval, 3>;
 
 Interval add(Interval a, Interval b) { return expr::apply_interval(Op::Add, a, b); }
+Interval sub(Interval a, Interval b) { return expr::apply_interval(Op::Sub, a, b); }
 Interval mul(Interval a, Interval b) { return expr::apply_interval(Op::Mul, a, b); }
+Interval dot(const Vec& a, const Vec& b) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
+Vec cross(const Vec& a, const Vec& b) {
+  return {sub(mul(a[1], b[2]), mul(a[2], b[1])), sub(mul(a[2], b[0]), mul(a[0], b[2])),
+          sub(mul(a[0], b[1]), mul(a[1], b[0]))};
+}
 
-bool finite(Interval a) { return !a.is_empty() && std::isfinite(a.lo) && std::isfinite(a.hi); }
+// An upper bound on the length of a vector whose coordinates lie in `v`.
+double length_bound(const Vec& v) {
+  double s = 0.0;
+  for (const Interval& x : v) s += x.magnitude() * x.magnitude();
+  return std::sqrt(s) * (1.0 + 1e-15);  // the rounding of the sum and the root, upward
+}
+
+bool finite(const Vec& v) {
+  for (const Interval& x : v)
+    if (x.is_empty() || !std::isfinite(x.lo) || !std::isfinite(x.hi)) return false;
+  return true;
+}
+
+// The box as midpoint and radius: mid ± rad holds [lo, hi] (the radius rounded up).
+void mid_rad(const Vec& v, glm::dvec3& mid, glm::dvec3& rad) {
+  for (int c = 0; c < 3; ++c) {
+    mid[c] = 0.5 * v[c].lo + 0.5 * v[c].hi;
+    const double r = std::max(v[c].hi - mid[c], mid[c] - v[c].lo);
+    rad[c] = std::nextafter(r, std::numeric_limits<double>::infinity());
+  }
+}
+
+// Second-derivative pairs (a, b) of (u, v, w), a ≤ b; index of (a, b) in this list.
+constexpr int kPairs[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+int pair_index(int a, int b) {
+  if (a > b) std::swap(a, b);
+  for (int i = 0; i < 6; ++i)
+    if (kPairs[i][0] == a && kPairs[i][1] == b) return i;
+  return -1;
+}
+
+// Slots per weight on the tape: the weight, its three first derivatives, its six second ones.
+constexpr int kSlots = 10;
 
 std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopToken& stop) {
-  auto out = std::make_shared<FacePatches>();
-  // Weight w at slot 4 w, its derivatives along u, v, w at 4 w + 1 .. 3.
   expr::Tape tape;
   std::vector<int> slots;
   for (const expr::NodePtr& f : solid.weights) {
+    const expr::NodePtr d[3] = {expr::derivative(f, 0), expr::derivative(f, 1), expr::derivative(f, 2)};
     slots.push_back(tape.add(f));
-    for (int var = 0; var < 3; ++var) slots.push_back(tape.add(expr::derivative(f, var)));
+    for (const expr::NodePtr& di : d) slots.push_back(tape.add(di));
+    for (const auto& p : kPairs) slots.push_back(tape.add(expr::derivative(d[p[0]], p[1])));
   }
+  // The second derivatives are taken with the points about their centroid (the second
+  // derivatives of weights that sum to 1 sum to 0), which keeps their enclosures tight.
+  glm::dvec3 centroid(0.0);
+  for (const glm::dvec3& p : solid.points) centroid += p / double(solid.points.size());
+  std::vector<Vec> point, arm;
+  for (const glm::dvec3& p : solid.points) {
+    Vec a, b;
+    for (int c = 0; c < 3; ++c) {
+      a[c] = Interval::point(p[c]);
+      b[c] = sub(Interval::point(p[c]), Interval::point(centroid[c]));
+    }
+    point.push_back(a);
+    arm.push_back(b);
+  }
+  // Σ_w coeff_w · f_w(slot k of weight w), per coordinate.
+  auto sum = [&](const std::vector<Vec>& coeff, int k, const std::vector<Interval>& regs) {
+    Vec s{Interval::point(0.0), Interval::point(0.0), Interval::point(0.0)};
+    for (std::size_t w = 0; w < coeff.size(); ++w)
+      for (int c = 0; c < 3; ++c)
+        s[c] = add(s[c], mul(coeff[w][c], regs[static_cast<std::size_t>(slots[kSlots * w + k])]));
+    return s;
+  };
+  auto out = std::make_shared<FacePatches>();
   std::vector<Interval> regs;
   for (int face = 0; face < 6; ++face) {
     gl::throw_if_stopped(stop);
     const int fixed = face / 2, ax = face < 2 ? 1 : 0, ay = face < 4 ? 2 : 1;
+    const int xx = 4 + pair_index(ax, ax), xy = 4 + pair_index(ax, ay), yy = 4 + pair_index(ay, ay);
     std::vector<PatchEnclosure>& patches = out->faces[static_cast<std::size_t>(face)];
     patches.resize(kPatchGrid * kPatchGrid);
     for (int j = 0; j < kPatchGrid; ++j)
@@ -40,22 +105,20 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
         box[ay] = {double(j) / kPatchGrid, double(j + 1) / kPatchGrid};
         const bool defined = tape.eval_box(box, regs);
         PatchEnclosure& e = patches[static_cast<std::size_t>(j * kPatchGrid + i)];
-        for (int c = 0; c < 3; ++c) {
-          e.point[c] = Interval::point(0.0);
-          for (int var = 0; var < 3; ++var) e.partial[var][c] = Interval::point(0.0);
-        }
-        for (std::size_t w = 0; w < solid.weights.size(); ++w)
-          for (int c = 0; c < 3; ++c) {
-            e.point[c] = add(e.point[c], mul(Interval::point(solid.points[w][c]), regs[static_cast<std::size_t>(slots[4 * w])]));
-            for (int var = 0; var < 3; ++var)
-              e.partial[var][c] =
-                  add(e.partial[var][c], mul(Interval::point(solid.points[w][c]), regs[static_cast<std::size_t>(slots[4 * w + 1 + var])]));
-          }
-        e.finite = defined;
-        for (int c = 0; c < 3; ++c) {
-          e.finite = e.finite && finite(e.point[c]);
-          for (int var = 0; var < 3; ++var) e.finite = e.finite && finite(e.partial[var][c]);
-        }
+        const double k = std::max(length_bound(sum(arm, xx, regs)), length_bound(sum(arm, yy, regs))) +
+                         length_bound(sum(arm, xy, regs));
+        e.curvature = std::isfinite(k) ? k : INFINITY;
+        const Vec m = sum(point, 0, regs), a = sum(point, 1 + ax, regs), b = sum(point, 1 + ay, regs);
+        Vec in = sum(point, 1 + fixed, regs);
+        if (face & 1)
+          for (Interval& x : in) x = expr::negate(x);
+        const Vec n = cross(a, b);
+        if (!defined || !finite(m) || !finite(n) || !finite(in)) continue;  // side 0: nothing proved
+        mid_rad(m, e.point_mid, e.point_rad);
+        mid_rad(n, e.normal_mid, e.normal_rad);
+        const Interval side = dot(n, in);
+        const double margin = 1e-6 * length_bound(n) * length_bound(in);
+        e.side = side.lo > margin ? 1 : side.hi < -margin ? -1 : 0;
       }
   }
   return out;

@@ -1,14 +1,17 @@
 #pragma once
-// Certified enclosures of each parameter face of a solid over a grid of patches: the point M
-// and its three partial derivatives. raster-newton's culling (renderer/plan/raster_cull.h)
-// reads them to prove, per view, that every crossing of a patch by a ray from the eye leaves the
-// solid (so no entry lies there) or enters it (no exit).
+// Certified enclosures of each parameter face of a solid over a grid of patches, from one
+// interval evaluation per patch of the weights and their symbolic first and second
+// derivatives: the bend of the face there (raster-newton's chord error, face_curvature.h) and
+// the point M with the face normal, from which raster-newton's culling (renderer/plan/
+// raster_cull.h) proves per view that every crossing of a patch by a ray from the eye leaves
+// the solid (so no entry lies there) or enters it (no exit).
 #include <array>
 #include <memory>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "renderer/core/stop_token.h"
-#include "renderer/expr/interval.h"
 #include "renderer/scene/scene.h"
 
 namespace tpps {
@@ -16,11 +19,18 @@ namespace tpps {
 /// Patches per face side: each face's (x, y) square cut into kPatchGrid × kPatchGrid boxes.
 inline constexpr int kPatchGrid = 16;
 
-/// Enclosures over one patch (interval arithmetic with outward rounding, expr/interval.h).
+/// What holds on all of one patch (interval arithmetic with outward rounding, expr/interval.h;
+/// boxes kept as midpoint ± radius, the radius rounded up).
 struct PatchEnclosure {
-  expr::Interval point[3];       // coordinates of M = Σ P_i f_i
-  expr::Interval partial[3][3];  // [u, v or w][coordinate] of ∂M
-  bool finite = false;           // every enclosure finite (else nothing is proved there)
+  /// max(|M_xx|, |M_yy|) + |M_xy| over the patch (x, y: the face's free parameters); infinite
+  /// where a second derivative is unbounded (a pole, sqrt at 0).
+  double curvature = 0.0;
+  glm::dvec3 point_mid{0.0}, point_rad{0.0};    // M = Σ P_i f_i
+  glm::dvec3 normal_mid{0.0}, normal_rad{0.0};  // n = M_x × M_y
+  /// The sign of n · M_in (M_in: ∂M along the face's fixed parameter, signed into the solid)
+  /// on all of the patch, by more than 1e-6 of the bound on |n|·|M_in|; 0 where not proved (a
+  /// collapse) or where an enclosure is not finite or an operation undefined on the patch.
+  int side = 0;
 };
 
 /// A solid's face patches: per face (0..5 = u=0, u=1, v=0, v=1, w=0, w=1) kPatchGrid² patches,
@@ -29,9 +39,8 @@ struct FacePatches {
   std::array<std::vector<PatchEnclosure>, 6> faces;
 };
 
-/// The enclosures of `solid`'s faces, from its weights and their symbolic first derivatives
-/// (each patch one interval evaluation). Memoized by the solid's content: the per-view tests
-/// that read them cost no evaluation. Polls `stop`.
+/// The enclosures of `solid`'s faces. Memoized by the solid's content: the curvature bound of
+/// resolve and the per-view culling read the same evaluation. Polls `stop`.
 std::shared_ptr<const FacePatches> face_patches(const Solid& solid, const gl::StopToken& stop = {});
 
 }  // namespace tpps

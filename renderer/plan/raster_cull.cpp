@@ -2,60 +2,33 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
+
+#include <glm/geometric.hpp>
 
 #include "renderer/geometry/face_patches.h"
 
 namespace tpps {
 
 namespace {
-using expr::Interval;
-using expr::Op;
-using Vec = std::array<Interval, 3>;
-
-Interval add(Interval a, Interval b) { return expr::apply_interval(Op::Add, a, b); }
-Interval sub(Interval a, Interval b) { return expr::apply_interval(Op::Sub, a, b); }
-Interval mul(Interval a, Interval b) { return expr::apply_interval(Op::Mul, a, b); }
-
-Interval dot(const Vec& a, const Vec& b) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
-
-Vec cross(const Vec& a, const Vec& b) {
-  return {sub(mul(a[1], b[2]), mul(a[2], b[1])), sub(mul(a[2], b[0]), mul(a[0], b[2])),
-          sub(mul(a[0], b[1]), mul(a[1], b[0]))};
-}
-
-// An upper bound on the length of a vector whose coordinates lie in `v`.
-double length_bound(const Vec& v) {
-  double s = 0.0;
-  for (const Interval& x : v) s += x.magnitude() * x.magnitude();
-  return std::sqrt(s) * (1.0 + 1e-15);
-}
-
-// -1 or +1 when `x` keeps that sign by more than `margin`, else 0.
-int sign_beyond(Interval x, double margin) {
-  if (x.lo > margin) return 1;
-  if (x.hi < -margin) return -1;
+// The sign of along = n · view on all of the patch, by more than 1e-4 of the bound on
+// |n|·|view| (view = M − eye, or the orthographic forward); 0 where not proved. Midpoint-radius
+// arithmetic: n·v over n_mid ± n_rad and v_mid ± v_rad lies within n_mid·v_mid ± (|n_mid|·v_rad
+// + n_rad·|v_mid| + n_rad·v_rad), and the double rounding of these sums stays below
+// 8 ε of the sums of magnitudes.
+int along_sign(const PatchEnclosure& p, const ResolvedCamera& cam) {
+  const bool ortho = cam.projection == Projection::Orthographic;
+  const glm::dvec3 v_mid = ortho ? cam.forward : p.point_mid - cam.eye;
+  const double eps = std::numeric_limits<double>::epsilon();
+  const glm::dvec3 v_rad = ortho ? glm::dvec3(0.0) : p.point_rad + 2.0 * eps * glm::abs(v_mid);  // the subtraction
+  const double mid = glm::dot(p.normal_mid, v_mid);
+  const double rad = glm::dot(glm::abs(p.normal_mid), v_rad) + glm::dot(p.normal_rad, glm::abs(v_mid)) +
+                     glm::dot(p.normal_rad, v_rad);
+  const double rounding = 8.0 * eps * (glm::dot(glm::abs(p.normal_mid), glm::abs(v_mid)) + rad);
+  const double margin = 1e-4 * (glm::length(glm::abs(p.normal_mid) + p.normal_rad) * glm::length(glm::abs(v_mid) + v_rad));
+  if (mid - rad - rounding > margin) return 1;
+  if (mid + rad + rounding < -margin) return -1;
   return 0;
-}
-
-// How every ray from the eye (or along the orthographic forward) crosses the patch: +1 enters,
-// -1 leaves, 0 not proved.
-int patch_crossing(const PatchEnclosure& p, int face, const ResolvedCamera& cam) {
-  if (!p.finite) return 0;
-  const int fixed = face / 2, ax = face < 2 ? 1 : 0, ay = face < 4 ? 2 : 1;
-  const Vec a{p.partial[ax][0], p.partial[ax][1], p.partial[ax][2]};
-  const Vec b{p.partial[ay][0], p.partial[ay][1], p.partial[ay][2]};
-  Vec in{p.partial[fixed][0], p.partial[fixed][1], p.partial[fixed][2]};
-  if (face & 1)
-    for (Interval& x : in) x = expr::negate(x);
-  const Vec n = cross(a, b);
-  Vec view;
-  for (int c = 0; c < 3; ++c)
-    view[c] = cam.projection == Projection::Orthographic ? Interval::point(cam.forward[c])
-                                                         : sub(p.point[c], Interval::point(cam.eye[c]));
-  const double n_len = length_bound(n);
-  const int side = sign_beyond(dot(n, in), 1e-6 * n_len * length_bound(in));
-  const int along = sign_beyond(dot(n, view), 1e-4 * n_len * length_bound(view));
-  return side * along;
 }
 }  // namespace
 
@@ -75,10 +48,11 @@ std::vector<int> raster_cull_masks(const ResolvedScene& resolved, const gl::Stop
       for (int j = 0; j < kCullCells; ++j)
         for (int i = 0; i < kCullCells; ++i) {
           bool all_leave = true, all_enter = true;
-          for (int pj = 0; pj < kPerCell; ++pj)
+          for (int pj = 0; pj < kPerCell && (all_leave || all_enter); ++pj)
             for (int pi = 0; pi < kPerCell; ++pi) {
-              const int k = (j * kPerCell + pj) * kPatchGrid + i * kPerCell + pi;
-              const int crossing = patch_crossing(f[static_cast<std::size_t>(k)], face, resolved.camera);
+              const PatchEnclosure& p = f[static_cast<std::size_t>((j * kPerCell + pj) * kPatchGrid + i * kPerCell + pi)];
+              // +1: every crossing enters (side and along agree), -1: every one leaves.
+              const int crossing = p.side * (p.side != 0 ? along_sign(p, resolved.camera) : 0);
               all_leave = all_leave && crossing < 0;
               all_enter = all_enter && crossing > 0;
             }
