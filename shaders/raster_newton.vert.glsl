@@ -178,15 +178,17 @@ int quad_collapses(int solid, int face, ivec2 q, float h) {
   return short_edge && area ? 1 : 0;
 }
 
-const int kCullCells = 8;  // renderer/plan/raster_cull.h
-
-// Quad q of an n x n grid over the face holds no root this pass keeps: every cell of u_cull it
-// overlaps is marked for the pass.
+// Quad q of an n x n grid over the face (kCullCells x kCullCells cells: generated) may be
+// skipped in this pass: every cell of u_cull overlapped by it or by a quad next to it is marked.
+// Its own cells prove that its patch holds no root the pass keeps; its neighbours' cells that
+// none of theirs does either, since across an edge that is no fold a pixel of a root near the
+// edge may lie in the neighbour's triangle instead of its own (api.md, raster-newton).
 bool quad_culled(int solid, int face, ivec2 q, int n) {
   ivec4 mask = u_cull[solid * 6 + face];
   ivec2 words = u_raster_pass == 0 ? mask.xy : mask.zw;
   if (words == ivec2(0)) return false;
-  ivec2 lo = (q * kCullCells) / n, hi = ((q + 1) * kCullCells + n - 1) / n - 1;
+  ivec2 q_lo = max(q - 1, ivec2(0)), q_hi = min(q + 1, ivec2(n - 1));
+  ivec2 lo = (q_lo * kCullCells) / n, hi = ((q_hi + 1) * kCullCells + n - 1) / n - 1;
   for (int j = lo.y; j <= hi.y; ++j)
     for (int i = lo.x; i <= hi.x; ++i) {
       int bit = j * kCullCells + i;

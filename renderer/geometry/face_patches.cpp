@@ -113,7 +113,10 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
         if (face & 1)
           for (Interval& x : in) x = expr::negate(x);
         const Vec n = cross(a, b);
-        if (!defined || !finite(m) || !finite(n) || !finite(in)) continue;  // side 0: nothing proved
+        if (!defined || !finite(m) || !finite(n) || !finite(in)) {  // side 0: nothing proved
+          e.point_rad = e.normal_rad = glm::dvec3(INFINITY);
+          continue;
+        }
         mid_rad(m, e.point_mid, e.point_rad);
         mid_rad(n, e.normal_mid, e.normal_rad);
         const Interval side = dot(n, in);

@@ -25,8 +25,8 @@ struct PatchEnclosure {
   /// max(|M_xx|, |M_yy|) + |M_xy| over the patch (x, y: the face's free parameters); infinite
   /// where a second derivative is unbounded (a pole, sqrt at 0).
   double curvature = 0.0;
-  glm::dvec3 point_mid{0.0}, point_rad{0.0};    // M = Σ P_i f_i
-  glm::dvec3 normal_mid{0.0}, normal_rad{0.0};  // n = M_x × M_y
+  glm::dvec3 point_mid{0.0}, point_rad{0.0};    // M = Σ P_i f_i (radius infinite where side is 0 for want of an enclosure)
+  glm::dvec3 normal_mid{0.0}, normal_rad{0.0};  // n = M_x × M_y (the same)
   /// The sign of n · M_in (M_in: ∂M along the face's fixed parameter, signed into the solid)
   /// on all of the patch, by more than 1e-6 of the bound on |n|·|M_in|; 0 where not proved (a
   /// collapse) or where an enclosure is not finite or an operation undefined on the patch.

@@ -30,6 +30,22 @@ int along_sign(const PatchEnclosure& p, const ResolvedCamera& cam) {
   if (mid + rad + rounding < -margin) return -1;
   return 0;
 }
+// Whether every pixel ray starts outside the solid (`entry`: the box `b` lies strictly beyond
+// the plane of the eye, where perspective rays start at the eye and orthographic ones in its
+// plane) and ends outside it (`exit`: nearer than the far sphere, or the far plane), by the
+// margin raster_newton_fits uses. auto runs raster-newton only when both hold; an explicit
+// raster-newton request may have an orthographic eye or a far end inside a solid.
+void ends_outside(const Bounds& b, const ResolvedCamera& cam, bool& entry, bool& exit) {
+  constexpr double kMargin = 1e-3;  // of the far distance
+  const bool ortho = cam.projection == Projection::Orthographic;
+  entry = exit = true;
+  for (const glm::dvec3& c : b.corners()) {
+    const double w = glm::dot(c - cam.eye, cam.forward);
+    const double reach = ortho ? w : glm::length(c - cam.eye);
+    entry = entry && w > kMargin * cam.far;
+    exit = exit && reach < (1.0 - kMargin) * cam.far;
+  }
+}
 }  // namespace
 
 std::vector<int> raster_cull_masks(const ResolvedScene& resolved, const gl::StopToken& stop) {
@@ -42,6 +58,8 @@ std::vector<int> raster_cull_masks(const ResolvedScene& resolved, const gl::Stop
       continue;
     }
     const std::shared_ptr<const FacePatches> patches = face_patches(resolved.scene.solids[s], stop);
+    bool entry = true, exit = true;  // the passes whose kept root enters (leaves) the solid
+    ends_outside(resolved.facts[s].bounds, resolved.camera, entry, exit);
     for (int face = 0; face < 6; ++face) {
       std::uint32_t mask[4] = {0, 0, 0, 0};  // entry pass (2 words), exit pass (2 words)
       const std::vector<PatchEnclosure>& f = patches->faces[static_cast<std::size_t>(face)];
@@ -57,8 +75,8 @@ std::vector<int> raster_cull_masks(const ResolvedScene& resolved, const gl::Stop
               all_enter = all_enter && crossing > 0;
             }
           const int bit = j * kCullCells + i;
-          if (all_leave) mask[bit / 32] |= 1u << (bit % 32);
-          if (all_enter) mask[2 + bit / 32] |= 1u << (bit % 32);
+          if (all_leave && entry) mask[bit / 32] |= 1u << (bit % 32);
+          if (all_enter && exit) mask[2 + bit / 32] |= 1u << (bit % 32);
         }
       for (std::uint32_t m : mask) out.push_back(static_cast<int>(m));
     }

@@ -4,6 +4,7 @@
 
 #include "renderer/core/embedded.h"
 #include "renderer/core/error.h"
+#include "renderer/plan/raster_cull.h"
 #include "renderer/core/hash.h"
 #include "renderer/expr/tape.h"
 #include "renderer/plan/shader_interface.h"
@@ -255,8 +256,12 @@ std::string assemble_fragment_program(const std::vector<Solid>& solids, Method m
 std::string vertex_program(const std::vector<Solid>& solids, Method method, const ShaderFeatures& features,
                            const gl::StopToken& stop) {
   if (!method_info(method).rasterized) return shader_file("footprint.vert.glsl");
-  return "#version 450 core\n" + generate_solids_glsl(solids, features, stop) + shader_file("face_param.glsl") + "\n" +
-         shader_file("raster_clip.glsl") + "\n" + shader_file(method_info(method).vertex_file);
+  // raster-newton's culling masks: cells per face side (renderer/plan/raster_cull.h).
+  const std::string cull_cells =
+      method == Method::RasterNewton ? "const int kCullCells = " + std::to_string(kCullCells) + ";\n" : "";
+  return "#version 450 core\n" + generate_solids_glsl(solids, features, stop) + cull_cells +
+         shader_file("face_param.glsl") + "\n" + shader_file("raster_clip.glsl") + "\n" +
+         shader_file(method_info(method).vertex_file);
 }
 
 std::uint64_t source_hash(const std::string& source) { return fnv1a64(source); }

@@ -111,6 +111,33 @@ TEST(RasterCull, TheCheckFindsMasksProvedForTheOppositeEye) {
   EXPECT_GT(t.violations, 1000);
 }
 
+TEST(RasterCull, APassWhoseRaysMayStartOrEndInsideTheBoundsMarksNothing) {
+  // An explicit raster-newton request is not held to auto's raster_newton_fits: an eye in the
+  // bounds (the entry pass's root may leave the solid) or a far end inside them (the exit
+  // pass's root may enter it) marks nothing for that pass.
+  const ResolvedScene r = resolve_scene(parse_scene(example("cylinder-sector")));
+  const glm::dvec3 centre = 0.5 * (r.facts[0].bounds.lo + r.facts[0].bounds.hi);
+  auto words = [](const std::vector<int>& masks, int pass) {
+    int any = 0;
+    for (int face = 0; face < 6; ++face) any |= masks[face * 4 + 2 * pass] | masks[face * 4 + 2 * pass + 1];
+    return any;
+  };
+  const std::vector<int> as_planned = raster_cull_masks(r);
+  EXPECT_NE(words(as_planned, 0), 0);
+  EXPECT_NE(words(as_planned, 1), 0);
+  for (const Projection projection : {Projection::Perspective, Projection::Orthographic}) {
+    ResolvedScene inside = r;
+    inside.camera.projection = projection;
+    inside.camera.eye = centre - 0.1 * inside.camera.forward;  // its plane cuts the bounds
+    EXPECT_EQ(words(raster_cull_masks(inside), 0), 0);
+    ResolvedScene near_far = r;
+    near_far.camera.projection = projection;
+    near_far.camera.far = glm::length(centre - r.camera.eye);  // the far end inside the bounds
+    EXPECT_EQ(words(raster_cull_masks(near_far), 1), 0);
+    EXPECT_NE(words(raster_cull_masks(near_far), 0), 0);
+  }
+}
+
 TEST(RasterCull, NothingIsMarkedOnACollapsedFaceOrAHull) {
   // The cylinder sector's face v = 0 is its axis (every point (0, 0, 3w)): no normal, no
   // direction. In a scene with a curved solid auto draws the tetrahedron as its hull (planes).

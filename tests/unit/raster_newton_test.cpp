@@ -206,6 +206,26 @@ TEST(RasterNewton, WithoutGrowthHolesAppear) {
   }
 }
 
+TEST(RasterNewton, TheVertexStageReadsTheCullMasks) {
+  // The same draw with every cell marked for the entry pass (u_cull's first two words of each
+  // face all ones): no quad is drawn, so every pixel the reference hits is a hole (the exit
+  // pass draws only where the entry pass won). As planned the masks lose none (above).
+  const ResolvedScene resolved = resolve_scene(raster_scene("cylinder-sector", 160, 120));
+  RenderPlan plan = plan_render(resolved, kOutDepth | kOutNormal | kOutEntry | kOutExit);
+  bool found = false;
+  for (UniformValue& u : plan.uniforms)
+    if (u.name == "u_cull") {
+      found = true;
+      ASSERT_EQ(u.ints.size(), 6u * 4u);
+      for (std::size_t k = 0; k < u.ints.size(); ++k)
+        if (k % 4 < 2) u.ints[k] = -1;
+    }
+  ASSERT_TRUE(found);
+  const auto [holes, spurious] = mismatches(resolved, plan);
+  EXPECT_GT(holes, 1000);
+  EXPECT_EQ(spurious, 0);
+}
+
 TEST(RasterNewton, AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes) {
   // Scenes of curved and faceted solids: auto runs raster-newton for the curved ones and draws
   // each certified convex faceted one as its hull, clipped by planes, by a program of its own. Every
