@@ -81,10 +81,14 @@ Tally check(const ResolvedScene& r, const std::vector<int>& masks, const Resolve
 }
 
 TEST(RasterCull, MarkedCellsHoldOnlyTheCrossingsTheirPassSkips) {
-  for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism", "annulus-sector"})
+  // "mirrored": the cylinder sector reflected in x = 0, a left-handed parametrization (the
+  // Jacobian's determinant negative), where the side the solid lies on flips with the normal.
+  for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism", "annulus-sector", "mirrored"})
     for (const char* projection : {"perspective", "orthographic"}) {
       SCOPED_TRACE(std::string(name) + ", " + projection);
-      nlohmann::json j = example(name);
+      const bool mirrored = std::string(name) == "mirrored";
+      nlohmann::json j = example(mirrored ? "cylinder-sector" : name);
+      if (mirrored) j["solids"][0]["points"]["X"] = {-2, 0, 0};
       if (std::string(projection) == "orthographic") {
         j["camera"] = {{"eye", {7.0, -5.0, 6.0}}, {"target", {0.5, 0.5, 0.8}}, {"projection", "orthographic"}, {"height", 5.0}};
       }
