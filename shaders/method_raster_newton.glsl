@@ -13,7 +13,7 @@
 in vec3 v_world;
 in vec2 v_xy;
 flat in int v_face;
-flat in int v_collapsed;  // raster_newton.vert.glsl: 1 where the face collapses (a failed polish searches)
+flat in int v_search_on_failure;  // raster_newton.vert.glsl: 1 where a failed polish runs newton's search on the face
 
 const int kPolishIterations = 16;  // a seed within the chord error converges in a few steps
 const float kGrazing = 0.25;        // |cos| of ray and normal below which the face may hold a second root near
@@ -93,13 +93,15 @@ void polish_fragment(vec3 P, vec3 Q) {
                                      root, n, inward, iterations);
   bool found = converged && accept_root(u_solid, v_face, P, D, root);
   // A failed polish over a triangle where the face collapses (a pole, an apex: the Jacobian
-  // near the seed is nearly singular and Newton leaves the face), or one that converged to a
+  // near the seed is nearly singular and Newton leaves the face) or in the border rectangle of
+  // a triangle seen edge-on (a silhouette meeting the face's border: the seed is a point of the
+  // border, off the sheet the ray meets; raster_newton.vert.glsl), or one that converged to a
   // grazing root just outside the face (near a silhouette at the face's border the ray meets
   // the surface twice, and the seed of a grown border may reach the crossing beyond the border
   // while the other lies inside): newton's search on this face (its five seeds over the bounds
   // span) decides, as for newton itself.
   bool grazing_outside = converged && !found && grazing(n, D);
-  if (!found && (v_collapsed != 0 || grazing_outside) && solid_span(u_solid, P, Q, span)) {
+  if (!found && (v_search_on_failure != 0 || grazing_outside) && solid_span(u_solid, P, Q, span)) {
     found = search_face(P, D, span, found, seed, false, root, n, iterations);
   }
   // The exit pass: a polish that converged to the face's other crossing of the ray outside the

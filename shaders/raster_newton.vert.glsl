@@ -29,7 +29,7 @@ out vec3 v_world;  // a point of the chord triangle's plane, interpolated: gives
 out vec2 v_xy;     // the face parameters (x, y) there (extrapolated): the seed's (x, y)
 flat out int v_solid;
 flat out int v_face;
-flat out int v_collapsed;  // 1: the face collapses at this quad (quad_collapses): a failed polish runs newton's search
+flat out int v_search_on_failure;  // 1: a failed polish runs newton's search (a collapse at this quad, an edge-on border)
 
 const int kVerticesPerQuad = 42;
 // The corners of the quad's two triangles, in order (edge e runs from corner e to e + 1).
@@ -107,7 +107,7 @@ void hull_vertex(int solid, int index) {
   gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // dropped: no facet of the fan, or facing away
   v_solid = solid;
   v_face = 0;
-  v_collapsed = 0;
+  v_search_on_failure = 0;
   v_xy = vec2(0.0);
   vec3 c[8];
   for (int m = 0; m < 8; ++m) c[m] = solid_point(solid, vec3(m & 1, (m >> 1) & 1, (m >> 2) & 1));
@@ -220,12 +220,12 @@ void main() {
     gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
     v_xy = vec2(0.0);
     v_world = vec3(0.0);
-    v_collapsed = 0;
+    v_search_on_failure = 0;
     return;
   }
   if (r < 3) {  // the chord triangle
     v_xy = vec2(q + TRIANGLE_CORNERS[3 * tri + r]) * h;
-    v_collapsed = quad_collapses(solid, face, q, h);
+    v_search_on_failure = quad_collapses(solid, face, q, h);
     v_world = solid_point(solid, face_uvw(face, v_xy));
     gl_Position = clip_of(v_world);
     return;
@@ -242,8 +242,9 @@ void main() {
   vec3 wb = solid_point(solid, face_uvw(face, xb));
   vec3 wc = solid_point(solid, face_uvw(face, xc));
   // Growth fragments polish from seeds off the face: only the box around a collapsed edge (a
-  // pole seen end-on) runs the search when that fails.
-  v_collapsed = length(wb - wa) < 1e-3 * max(length(wc - wa), length(wc - wb)) ? quad_collapses(solid, face, q, h) : 0;
+  // pole seen end-on) and the border rectangle of a triangle seen edge-on (below) run the
+  // search when that fails.
+  v_search_on_failure = length(wb - wa) < 1e-3 * max(length(wc - wa), length(wc - wb)) ? quad_collapses(solid, face, q, h) : 0;
   vec4 ca = clip_of(wa), cb = clip_of(wb);
   vec2 sa = ndc_of(ca), sb = ndc_of(cb);
   bool grow = border;
@@ -270,6 +271,10 @@ void main() {
   } else {  // edge-on: the edge's end
     v_world = at_b ? wb : wa;
     v_xy = at_b ? xb : xa;
+    // Along the face's border this is a silhouette meeting the border: the seed lies on the
+    // border while the ray may meet the face inside it, where a fold rectangle does not reach
+    // (a left-handed cylinder sector's rim, tests/unit/raster_newton_test.cpp).
+    if (border) v_search_on_failure = 1;
   }
   float w = ORTHOGRAPHIC ? 1.0 : dot(v_world - u_eye, u_forward);
   gl_Position = vec4(p * w, 0.0, w);

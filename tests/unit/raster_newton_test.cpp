@@ -118,6 +118,14 @@ long reversed_chords(const std::string& scene) {
   return it == known.end() ? 0 : it->second;
 }
 
+// No hole, no spurious hit, no depth beyond the tolerance.
+void expect_exact_coverage(const CurvedAccuracy& r) {
+  EXPECT_GT(r.hits_reference, r.pixels / 20);
+  EXPECT_EQ(r.holes, 0);
+  EXPECT_EQ(r.spurious, 0);
+  EXPECT_EQ(r.depth_off, 0);
+}
+
 void expect_exact(const CurvedAccuracy& r) {
   EXPECT_GT(r.hits_reference, r.pixels / 20);
   EXPECT_EQ(r.holes, 0);
@@ -158,6 +166,18 @@ TEST(RasterNewton, GridsAcrossTheCullCellsStayExact) {
       SCOPED_TRACE(std::string(name) + " N=" + std::to_string(n));
       expect_exact(run_curved_accuracy(device(), raster_scene(name, 160, 120, n), Method::RasterNewton));
     }
+}
+
+TEST(RasterNewton, ASilhouetteMeetingTheBorderIsFound) {
+  // The cylinder sector reflected in x = 0 (left-handed), the example's camera, 640x480: at
+  // pixel (338, 150) the outer surface's silhouette meets the bottom rim. No chord triangle and
+  // no fold rectangle covers it; the border rectangle of a triangle seen edge-on does, seeded on
+  // the rim, and its polish fails. Without the search for such fragments: 1 hole (before the
+  // culling, a wrong depth through the bottom face); newton has none.
+  nlohmann::json s = example("cylinder-sector");
+  s["solids"][0]["points"]["X"] = {-2, 0, 0};
+  s["method"] = "raster-newton";
+  expect_exact_coverage(run_curved_accuracy(device(), parse_scene(s), Method::RasterNewton));
 }
 
 TEST(RasterNewton, CoarsestGridStaysExact) {
