@@ -54,6 +54,13 @@ int run_accuracy_command(const AccuracyArgs& a) {
   bool faceted = true;
   for (const Solid& s : scene.solids) faceted = faceted && solid_facts(s, false).faces.convex_faceted;
   if (!faceted || a.against == "reference") {  // curved or non-convex: the CPU reference
+    // The reference comparison reports counts and |Δt| only: refuse a heat map rather than
+    // write none.
+    if (options.heatmap)
+      throw UserError("--heatmap",
+                      "a heat map needs the exact oracle (a convex faceted scene, --against exact); this scene is "
+                      "compared with the CPU reference, which reports counts and |dt| only",
+                      "bad_input");
     const CurvedAccuracy curved = run_curved_accuracy(device, scene, scene.method, a.depth_relative);
     const std::string text = curved_accuracy_json(curved).dump(2) + "\n";
     if (a.output.empty()) std::cout << text;
@@ -88,7 +95,7 @@ static void register_accuracy(CLI::App& app, int& exit_code) {
                   "reference: exact (default; convex faceted solids) or reference (the CPU double-precision "
                   "reference, used automatically for curved or non-convex solids)");
   cmd->add_option("-o,--output", args->output, "write the JSON report here instead of stdout");
-  cmd->add_option("--heatmap", args->heatmap, "write a PNG of where the errors are");
+  cmd->add_option("--heatmap", args->heatmap, "write a PNG of where the errors are (against the exact oracle only; refused for the CPU reference)");
   cmd->add_option("--width", args->width, "image width (overrides image.width)")->check(CLI::Range(1, 8192));
   cmd->add_option("--height", args->height, "image height (overrides image.height)")->check(CLI::Range(1, 8192));
   cmd->add_option("--ambiguous-ulps", args->ambiguous_ulps, "perturbation radius in float32 ulps of the scene size: a mismatch is ambiguous only when the exact answer for the segment moved this far agrees with the method (default 8)")

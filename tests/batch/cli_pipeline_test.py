@@ -363,6 +363,10 @@ def test_exit_codes():
         "-o", path("acc3.json"), expect=0)
     run("accuracy", scene, "--method", "bogus", "--max-wrong", "0", expect=2)
     run("accuracy", scene, "--max-wrong", "-1", expect=2)
+    # A heat map exists only against the exact oracle: asked for against the CPU reference it
+    # is refused, not silently skipped.
+    p = run("accuracy", scene, "--against", "reference", "--heatmap", path("heat.png"), expect=2)
+    check(b"--heatmap" in p.stderr and not os.path.exists(path("heat.png")), "the refused heat map is named, none written")
     # newton-fd is wrong on the eye-inside family by design (README, Accuracy).
     p = run("stability", "--method", "newton-fd", "--segments", "64", "--solids", "1", "--max-wrong", "0", expect=3)
     check(b"eye-inside" in p.stderr and b"threshold not met" in p.stderr, "the failing row is named")
