@@ -50,6 +50,39 @@ bool search_face(vec3 P, vec3 D, vec2 span, bool found, vec3 extra, bool use_ext
   return found;
 }
 
+// Newton on this fragment's face from `seed`, deflated at `avoid` (a root already found): each
+// step of Newton's method on F / |x - avoid|^2 is the plain step u = J^-1 F divided by
+// 1 - 2 (x - avoid) . u / |x - avoid|^2 (Sherman-Morrison on the deflated Jacobian), which
+// steers the iterate away from `avoid` and towards another root. True with an accepted root
+// (inside the watertight band, apart from `avoid`) in `root` and its normal in `n`.
+bool deflated_root(vec3 P, vec3 D, vec3 seed, vec3 avoid, inout vec3 root, inout vec3 n, inout int iterations) {
+  vec3 x = seed;
+  float residual_tol = 2e-7 * (length(P) + length(P + D));
+  for (int i = 0; i < kPolishIterations; ++i) {
+    mat3 dM;
+    vec3 F = solid_eval(u_solid, face_uvw(v_face, x.xy), dM) - (P + x.z * D);
+    vec3 a, b;
+    face_columns(dM, v_face, a, b);
+    mat3 J = mat3(a, b, -D);
+    if (!(abs(determinant(J)) > 1e-12 * length(a) * length(b) * length(D))) return false;
+    vec3 u = inverse(J) * F;
+    vec3 away = x - avoid;
+    float d2 = dot(away, away);
+    iterations += 1;
+    if (length(F) <= residual_tol && d2 > 1e-8) {
+      vec3 r = x - u;
+      if (!accept_root(u_solid, v_face, P, D, r)) return false;
+      root = r;
+      n = cross(a, b);
+      return true;
+    }
+    float scale = 1.0 - 2.0 * dot(away, u) / max(d2, 1e-30);
+    x -= abs(scale) > 1e-6 ? u / scale : u;
+    if (any(isnan(x)) || any(greaterThan(abs(x - 0.5), vec3(2.0)))) return false;
+  }
+  return false;
+}
+
 // The outputs of a fragment of solid u_solid whose ray enters it at t_in (Lambert shading with
 // `normal`) and leaves at t_out. The exit pass overwrites the exit channels of what the entry
 // pass wrote for a polished solid (its t_out is t_in there); a hull solid is drawn in the entry
@@ -125,6 +158,18 @@ void polish_fragment(vec3 P, vec3 Q) {
   // one mirrored away from the polished root, lies on the other side of the fold.
   if (grazing(n, D) && solid_span(u_solid, P, Q, span)) {
     search_face(P, D, span, true, 2.0 * seed - root, true, root, n, iterations);
+  }
+  // The exit pass keeps the farthest root, where the ray leaves the solid (it ends outside it):
+  // a polish that reached an entering root, the nearer crossing of a pair across a fold,
+  // looks for another root of the face from the same seed with that one deflated (at a
+  // sphere's silhouette the exit was otherwise lost, t_out = t_in: 26 pixels of three probe
+  // views of the sphere sector at 320x240, 7 with it). Traces only: images draw no exit pass.
+  if (u_raster_pass == 1 && face_crossing_direction(u_solid, v_face, face_uvw(v_face, root.xy), D) > 0) {
+    vec3 r2 = root, n2 = n;
+    if (deflated_root(P, D, seed, root, r2, n2, iterations) && r2.z > root.z) {
+      root = r2;
+      n = n2;
+    }
   }
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
   if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it

@@ -180,6 +180,40 @@ TEST(RasterNewton, ASilhouetteMeetingTheBorderIsFound) {
   expect_exact_coverage(run_curved_accuracy(device(), parse_scene(s), Method::RasterNewton));
 }
 
+TEST(RasterNewton, TheExitPassFindsTheFartherCrossingNearASilhouette) {
+  // Three views of the sphere sector at 320x240 (two of it reflected in x = 0) where rays cross
+  // the outer sphere twice near its silhouette: the exit pass's fragments there polish to the
+  // nearer crossing, and t_out was t_in on 26 pixels (12 + 9 + 5). With the deflated search for
+  // another root the count is 7; the rest is recorded here as known.
+  long off = 0;
+  for (auto [theta, phi, mirrored] : {std::tuple{5.5, 1.3, false}, {1.7, 0.5, true}, {2.9, 0.5, true}}) {
+    nlohmann::json s = example("sphere-sector");
+    s["camera"]["orbit"]["theta"] = theta;
+    s["camera"]["orbit"]["phi"] = phi;
+    if (mirrored)
+      for (auto& p : s["solids"][0]["points"]) p[0] = -p[0].get<double>();
+    s["image"]["width"] = 320;
+    s["image"]["height"] = 240;
+    s["method"] = "raster-newton";
+    const ResolvedScene resolved = resolve_scene(parse_scene(s));
+    const Frame frame = device().draw(plan_render(resolved, kOutDepth | kOutNormal | kOutEntry | kOutExit)).frame;
+    const ResolvedCamera& cam = resolved.camera;
+    std::vector<Segment> segments;
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) segments.push_back(float_rounded(pixel_segment(cam, x, y)));
+    const auto ref = reference_intersect_scene(resolved.scene.solids, segments);
+    const double size = 2.0;  // the sector's radius: the tolerance of compare.h, 1e-4 of it
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const SegmentHit h = hit_from_frame(frame, i);
+      if (h.hit && ref[i].hit &&
+          std::abs(h.t_out - ref[i].t_out) * glm::length(segments[i].q - segments[i].p) > 1e-4 * size)
+        ++off;
+    }
+  }
+  std::printf("sphere sector, three views: t_out off on %ld pixels\n", off);
+  EXPECT_LE(off, 7);
+}
+
 TEST(RasterNewton, CoarsestGridStaysExact) {
   // N = 2: chords far from the arcs, so the growth is wide and the seeds are far; still exact.
   for (const char* name : {"cylinder-sector", "sphere-sector"}) {
