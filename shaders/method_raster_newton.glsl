@@ -57,15 +57,12 @@ bool search_face(vec3 P, vec3 D, vec2 span, bool found, vec3 extra, bool use_ext
 // (inside the watertight band, apart from `avoid`) in `root` and its normal in `n`.
 bool deflated_root(vec3 P, vec3 D, vec3 seed, vec3 avoid, inout vec3 root, inout vec3 n, inout int iterations) {
   vec3 x = seed;
-  float residual_tol = 2e-7 * (length(P) + length(P + D));
+  float residual_tol = face_residual_tolerance(P, D);
   for (int i = 0; i < kPolishIterations; ++i) {
     mat3 dM;
-    vec3 F = solid_eval(u_solid, face_uvw(v_face, x.xy), dM) - (P + x.z * D);
-    vec3 a, b;
-    face_columns(dM, v_face, a, b);
-    mat3 J = mat3(a, b, -D);
-    if (!(abs(determinant(J)) > 1e-12 * length(a) * length(b) * length(D))) return false;
-    vec3 u = inverse(J) * F;
+    vec3 F, a, b;
+    if (!face_system(u_solid, v_face, P, D, x, F, dM, a, b)) return false;
+    vec3 u = inverse(mat3(a, b, -D)) * F;
     vec3 away = x - avoid;
     float d2 = dot(away, away);
     iterations += 1;

@@ -15,6 +15,18 @@ vec3 inward_direction(mat3 dM, int face) {
   return dM[face / 2] * ((face & 1) == 0 ? 1.0 : -1.0);
 }
 
+// The residual below which a face system counts as solved (world length, relative to the segment).
+float face_residual_tolerance(vec3 P, vec3 D) { return 2e-7 * (length(P) + length(P + D)); }
+
+// The face system F(x, y, t) = M(face; x, y) - (P + t D) at s: F, and its Jacobian's columns
+// a = dM/dx, b = dM/dy (J = (a, b, -D)) with dM; false where J is singular (to 1e-12 of the
+// product of the column lengths).
+bool face_system(int solid, int face, vec3 P, vec3 D, vec3 s, out vec3 F, out mat3 dM, out vec3 a, out vec3 b) {
+  F = solid_eval(solid, face_uvw(face, s.xy), dM) - (P + s.z * D);
+  face_columns(dM, face, a, b);
+  return abs(determinant(mat3(a, b, -D))) > 1e-12 * length(a) * length(b) * length(D);
+}
+
 // Newton on F(x, y, t) = M(face; x, y) - (P + t D) from `seed`, at most `max_iterations`
 // steps; true with the root in `root` when it converged (it may lie outside [0, 1]). There,
 // `normal` = dM/dx × dM/dy and `inward` = inward_direction (zero at a collapse).
@@ -26,15 +38,11 @@ bool newton_face_steps(int solid, int face, vec3 P, vec3 D, vec3 seed, bool leav
   root = s;
   normal = vec3(0.0);
   inward = vec3(0.0);
-  float residual_tol = 2e-7 * (length(P) + length(P + D));
+  float residual_tol = face_residual_tolerance(P, D);
   for (int i = 0; i < max_iterations; ++i) {
     mat3 dM;
-    vec3 F = solid_eval(solid, face_uvw(face, s.xy), dM) - (P + s.z * D);
-    vec3 a, b;
-    face_columns(dM, face, a, b);
-    mat3 J = mat3(a, b, -D);
-    float det = determinant(J);
-    if (!(abs(det) > 1e-12 * length(a) * length(b) * length(D))) {  // singular face
+    vec3 F, a, b;
+    if (!face_system(solid, face, P, D, s, F, dM, a, b)) {  // singular face
       // Where the face collapses (a tetrahedron's apex, a pole) the Jacobian is singular at
       // the root itself; a bilinear face reaches it in one step. Reached, it is a root.
       if (i == 0 || !(length(F) <= residual_tol)) return false;
@@ -43,7 +51,7 @@ bool newton_face_steps(int solid, int face, vec3 P, vec3 D, vec3 seed, bool leav
       inward = inward_direction(dM, face);
       return true;
     }
-    vec3 step = inverse(J) * F;
+    vec3 step = inverse(mat3(a, b, -D)) * F;
     if (i > 0 && length(F) <= residual_tol) {  // converged on the residual: polish once
       root = s - step;
       normal = cross(a, b);

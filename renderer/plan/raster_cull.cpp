@@ -30,22 +30,6 @@ int along_sign(const PatchEnclosure& p, const ResolvedCamera& cam) {
   if (mid + rad + rounding < -margin) return -1;
   return 0;
 }
-// Whether every pixel ray starts outside the solid (`entry`: the box `b` lies strictly beyond
-// the plane of the eye, where perspective rays start at the eye and orthographic ones in its
-// plane) and ends outside it (`exit`: nearer than the far sphere, or the far plane), by the
-// margin raster_newton_fits uses. auto runs raster-newton only when both hold; an explicit
-// raster-newton request may have an orthographic eye or a far end inside a solid.
-void ends_outside(const Bounds& b, const ResolvedCamera& cam, bool& entry, bool& exit) {
-  constexpr double kMargin = 1e-3;  // of the far distance
-  const bool ortho = cam.projection == Projection::Orthographic;
-  entry = exit = true;
-  for (const glm::dvec3& c : b.corners()) {
-    const double w = glm::dot(c - cam.eye, cam.forward);
-    const double reach = ortho ? w : glm::length(c - cam.eye);
-    entry = entry && w > kMargin * cam.far;
-    exit = exit && reach < (1.0 - kMargin) * cam.far;
-  }
-}
 }  // namespace
 
 std::vector<int> raster_cull_masks(const ResolvedScene& resolved, const gl::StopToken& stop) {
@@ -58,8 +42,10 @@ std::vector<int> raster_cull_masks(const ResolvedScene& resolved, const gl::Stop
       continue;
     }
     const std::shared_ptr<const FacePatches> patches = face_patches(resolved.scene.solids[s], stop);
-    bool entry = true, exit = true;  // the passes whose kept root enters (leaves) the solid
-    ends_outside(resolved.facts[s].bounds, resolved.camera, entry, exit);
+    // The passes whose kept root enters (leaves) the solid: where the pixel rays start (end)
+    // outside it.
+    const RayEndsOutside ends = pixel_ray_ends_outside(resolved.facts[s].bounds, resolved.camera);
+    const bool entry = ends.start, exit = ends.end;
     for (int face = 0; face < 6; ++face) {
       std::uint32_t mask[4] = {0, 0, 0, 0};  // entry pass (2 words), exit pass (2 words)
       const std::vector<PatchEnclosure>& f = patches->faces[static_cast<std::size_t>(face)];

@@ -40,16 +40,25 @@ bool raster_newton_fits(const Scene& scene, const std::vector<SolidFacts>& facts
       if (expr::has_kinks(*weight)) return false;
   }
   if (rasterized_triangles(Method::RasterNewton, scene.method_options, curved) > kMaxTessellationTriangles) return false;
-  constexpr double kMargin = 1e-3;  // of the far distance: the bounds clear both ends of every pixel ray
-  const bool ortho = cam.projection == Projection::Orthographic;
-  for (const SolidFacts& f : facts)
-    for (const glm::dvec3& c : f.bounds.corners()) {
-      const double w = glm::dot(c - cam.eye, cam.forward);
-      // Pixel rays end on the far sphere around the eye (perspective) or the far plane (orthographic).
-      const double reach = ortho ? w : glm::length(c - cam.eye);
-      if (!(w > kMargin * cam.far) || !(reach < (1.0 - kMargin) * cam.far)) return false;
-    }
+  for (const SolidFacts& f : facts) {
+    const RayEndsOutside ends = pixel_ray_ends_outside(f.bounds, cam);
+    if (!ends.start || !ends.end) return false;
+  }
   return true;
+}
+
+RayEndsOutside pixel_ray_ends_outside(const Bounds& b, const ResolvedCamera& camera) {
+  constexpr double kMargin = 1e-3;  // of the far distance: the bounds clear both ends of every pixel ray
+  const bool ortho = camera.projection == Projection::Orthographic;
+  RayEndsOutside out;
+  for (const glm::dvec3& c : b.corners()) {
+    const double w = glm::dot(c - camera.eye, camera.forward);
+    // Pixel rays end on the far sphere around the eye (perspective) or the far plane (orthographic).
+    const double reach = ortho ? w : glm::length(c - camera.eye);
+    out.start = out.start && w > kMargin * camera.far;
+    out.end = out.end && reach < (1.0 - kMargin) * camera.far;
+  }
+  return out;
 }
 
 ResolvedScene resolve_scene(Scene scene, const gl::StopToken& stop) {

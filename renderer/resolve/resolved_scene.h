@@ -26,6 +26,16 @@ struct ResolvedScene {
   ResolvedCamera camera;
 };
 
+/// Whether every pixel ray of `camera` starts outside the box `b` (its corners lie beyond the
+/// eye's plane, where perspective rays start at the eye and orthographic ones in its plane) and
+/// ends outside it (nearer than the far sphere, or the far plane when orthographic), each by
+/// 1e-3 of the far distance. raster_newton_fits asks both; raster-newton's culling
+/// (renderer/plan/raster_cull.h) each for its pass.
+struct RayEndsOutside {
+  bool start = true, end = true;
+};
+RayEndsOutside pixel_ray_ends_outside(const Bounds& b, const ResolvedCamera& camera);
+
 /// Whether auto may render `scene` (its solids' `facts`) with raster-newton: one sample per
 /// pixel; the solids that are not certified convex faceted (those raster-newton polishes)
 /// without kinks in their weights (abs, min, max, sign: its growth bound holds only between
