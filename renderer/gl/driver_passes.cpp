@@ -138,7 +138,7 @@ std::uint64_t Driver::draw_tiles(const RenderPlan& plan, const StopToken& stop) 
 
 std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const std::vector<GLuint>& programs,
                                       const StopToken& stop) {
-  const std::size_t solids = plan.solid_program.empty() ? plan.solid_vertices.size() : plan.solid_program.size();
+  const std::size_t solids = plan.solid_program.empty() ? plan.solid_draws.size() : plan.solid_program.size();
   if (solids > 255) throw InternalError("more solids than an 8-bit stencil can tell apart");
   clear_to_miss(plan);  // pixels no triangle covers
   // Channels each pass may write: the nearest surface everything (its exit channels are
@@ -192,7 +192,8 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const std::vector<
       if (const GLint loc = gl_.GetUniformLocation(program, "u_solid"); loc >= 0) gl_.Uniform1i(loc, local);
       if (const GLint loc = gl_.GetUniformLocation(program, "u_solid_id"); loc >= 0)
         gl_.Uniform1i(loc, static_cast<GLint>(s));
-      gl_.DrawArrays(GL_TRIANGLES, 0, part.solid_vertices[static_cast<std::size_t>(local)]);
+      for (const VertexRange& r : part.solid_draws[static_cast<std::size_t>(local)])
+        gl_.DrawArrays(GL_TRIANGLES, r.first, r.count);
     }
     gl_.QueryCounter(queries_[1], GL_TIMESTAMP);
     gpu_ns += elapsed_ns(queries_);

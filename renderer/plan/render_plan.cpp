@@ -274,6 +274,18 @@ RenderPlan plan_groups(const ResolvedScene& resolved, unsigned outputs, const gl
 }
 }  // namespace
 
+std::vector<VertexRange> face_grid_ranges(int per_face, const bool (&skipped)[6]) {
+  std::vector<VertexRange> ranges;
+  for (int face = 0; face < 6; ++face) {
+    if (skipped[face]) continue;
+    if (!ranges.empty() && ranges.back().first + ranges.back().count == face * per_face)
+      ranges.back().count += per_face;  // the run goes on
+    else
+      ranges.push_back({face * per_face, per_face});
+  }
+  return ranges;
+}
+
 RenderPlan plan_render(const ResolvedScene& resolved, unsigned outputs, const gl::StopToken& stop) {
   const auto& m = resolved.solid_methods;
   if (resolved.method == Method::RasterNewton && std::count(m.begin(), m.end(), Method::Planes) > 0 &&
@@ -362,9 +374,11 @@ RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const g
   if (plan.rasterized) {
     const int n = tessellation_for(method, scene.method_options);
     u.push_back(ints("u_tessellation", 1, {n}));
-    for (Method m : resolved.solid_methods) {  // 6 faces x N² quads, or a hull's 56 corner triples
-      const bool hull = method == Method::RasterNewton && m == Method::Planes;
-      plan.solid_vertices.push_back(hull ? kHullVertices : 6 * method_info(method).vertices_per_quad * n * n);
+    for (std::size_t s = 0; s < resolved.solid_methods.size(); ++s) {  // 6 faces x N² quads, or a hull's 56 corner triples
+      const bool hull = method == Method::RasterNewton && resolved.solid_methods[s] == Method::Planes;
+      plan.solid_draws.push_back(hull ? std::vector<VertexRange>{{0, kHullVertices}}
+                                      : face_grid_ranges(method_info(method).vertices_per_quad * n * n,
+                                                         resolved.facts[s].faces.face_degenerate));
       plan.solid_entry_only.push_back(hull);
     }
     if (method == Method::RasterNewton) {

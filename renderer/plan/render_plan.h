@@ -25,6 +25,19 @@ struct UniformValue {
   std::vector<double> doubles;
 };
 
+/// Vertices first .. first + count − 1 of one draw call.
+struct VertexRange {
+  int first = 0, count = 0;
+};
+
+/// The vertex ranges of a solid's face grids: `per_face` vertices per face (faces 0..5 in
+/// order), each run of faces that are not `skipped` one range. raster-newton and tessellate
+/// skip the faces that collapse to an edge or a point (FaceAnalysis::face_degenerate, which
+/// the CPU reference skips too): they hold no root, and raster-newton's growth would cover
+/// their whole image (every chord triangle degenerate, so every edge a fold) with fragments
+/// whose polish fails.
+std::vector<VertexRange> face_grid_ranges(int per_face, const bool (&skipped)[6]);
+
 /// Which read-back channels a caller needs; the program variant writes no more than these
 /// (WANT_NORMAL, WANT_PARAMS, WRITE_DATA, ...) and the driver draws into and reads only their targets.
 enum OutputMask : unsigned {
@@ -60,11 +73,12 @@ struct RenderPlan {
   int tile_size = 256;
   Method method = Method::NewtonFd;
   /// Ray methods draw their footprint polygon (or one full-viewport triangle) per tile; a
-  /// rasterized method (tessellate, raster-newton) draws each solid s with `solid_vertices[s]`
-  /// vertices (uniform u_solid = s), in a depth pass for the entry and, where `outputs` reads
-  /// the exit, one for the exit (renderer/gl/driver_passes.cpp).
+  /// rasterized method (tessellate, raster-newton) draws each solid s as the vertex ranges
+  /// `solid_draws[s]` (uniform u_solid = s; gl_VertexID counts from the range's first, so the
+  /// vertex stage decodes face and quad from it), in a depth pass for the entry and, where
+  /// `outputs` reads the exit, one for the exit (renderer/gl/driver_passes.cpp).
   bool rasterized = false;
-  std::vector<int> solid_vertices;
+  std::vector<std::vector<VertexRange>> solid_draws;
   /// Per solid: drawn in the entry pass only, its fragments writing the exit too
   /// (raster-newton's hull solids, clipped by planes).
   std::vector<bool> solid_entry_only;

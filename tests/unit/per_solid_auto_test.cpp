@@ -82,13 +82,23 @@ TEST(PerSolidAuto, RasterNewtonForTheCurvedOneAndTheFacetedOneAsItsHull) {
   EXPECT_NE(hulls.fragment_source.find("planes_intersect"), std::string::npos);
   EXPECT_NE(hulls.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
   EXPECT_NE(hulls.vertex_source.find("hull_vertex"), std::string::npos);
-  EXPECT_EQ(hulls.solid_vertices[0], 21 * 56);  // the hull: every corner triple, grown
+  ASSERT_EQ(hulls.solid_draws[0].size(), 1u);  // the hull: every corner triple, grown
+  EXPECT_EQ(hulls.solid_draws[0][0].first, 0);
+  EXPECT_EQ(hulls.solid_draws[0][0].count, 21 * 56);
   EXPECT_EQ(hulls.frame_origin, plan.frame_origin);  // one frame: the pixel rays rounded alike
   EXPECT_EQ(hulls.frame_scale, plan.frame_scale);
   // raster-newton asked for: every solid polished, no hull, no planes.
   const RenderPlan asked = plan_render(resolve_scene(parse_scene(scene("raster-newton"))), kOutColor8);
   EXPECT_EQ(asked.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
-  EXPECT_EQ(asked.solid_vertices[0], asked.solid_vertices[1]);
+  // Both as face grids: whole faces of 42 N² vertices each (the collapsed ones skipped), no hull.
+  const int per_face = 42 * 8 * 8;
+  for (const std::vector<VertexRange>& draws : asked.solid_draws) {
+    ASSERT_FALSE(draws.empty());
+    for (const VertexRange& r : draws) {
+      EXPECT_EQ(r.first % per_face, 0);
+      EXPECT_EQ(r.count % per_face, 0);
+    }
+  }
 }
 
 TEST(PerSolidAuto, BothProgramsOfARasterizedSceneCountAsAdded) {

@@ -260,6 +260,51 @@ TEST(RasterNewton, WithoutGrowthHolesAppear) {
   }
 }
 
+TEST(RasterNewton, FaceGridRangesJoinTheFacesDrawn) {
+  const bool none[6] = {}, third[6] = {false, false, true, false, false, false},
+             all[6] = {true, true, true, true, true, true}, ends[6] = {true, false, false, false, false, true};
+  auto pairs = [](const std::vector<VertexRange>& ranges) {
+    std::vector<std::pair<int, int>> out;
+    for (const VertexRange& r : ranges) out.emplace_back(r.first, r.count);
+    return out;
+  };
+  EXPECT_EQ(pairs(face_grid_ranges(10, none)), (std::vector<std::pair<int, int>>{{0, 60}}));
+  EXPECT_EQ(pairs(face_grid_ranges(10, third)), (std::vector<std::pair<int, int>>{{0, 20}, {30, 30}}));
+  EXPECT_EQ(pairs(face_grid_ranges(10, ends)), (std::vector<std::pair<int, int>>{{10, 40}}));
+  EXPECT_TRUE(face_grid_ranges(10, all).empty());
+}
+
+TEST(RasterNewton, CollapsedFacesAreNotDrawn) {
+  // The cylinder sector's face v = 0 is its axis and the sphere sector's faces v = 0 and w = 0
+  // a point and an axis: no area, no root (the CPU reference skips them too), and every edge
+  // of their degenerate chord triangles a fold, whose growth covered the axis's image with
+  // fragments that all failed (about a third of the cylinder's at 640x480). The plan leaves
+  // them out and still matches the reference; leaving out a face with area as well (the
+  // curved v = 1) loses pixels, so the check would see a face skipped wrongly.
+  const std::map<std::string, std::vector<int>> collapsed = {{"cylinder-sector", {2}}, {"sphere-sector", {2, 4}}};
+  for (const auto& [name, faces] : collapsed) {
+    SCOPED_TRACE(name);
+    const ResolvedScene resolved = resolve_scene(raster_scene(name, 160, 120));
+    RenderPlan plan = plan_render(resolved, kOutDepth | kOutNormal | kOutEntry | kOutExit);
+    ASSERT_EQ(plan.solid_draws.size(), 1u);
+    const int per_face = 42 * 8 * 8;
+    std::vector<int> drawn;
+    for (const VertexRange& r : plan.solid_draws[0])
+      for (int v = r.first; v < r.first + r.count; v += per_face) drawn.push_back(v / per_face);
+    std::vector<int> expected;
+    for (int f = 0; f < 6; ++f)
+      if (std::find(faces.begin(), faces.end(), f) == faces.end()) expected.push_back(f);
+    EXPECT_EQ(drawn, expected);
+    EXPECT_EQ(mismatches(resolved, plan), std::make_pair(0L, 0L));
+    bool skip[6] = {};
+    for (int f : faces) skip[f] = true;
+    skip[3] = true;
+    plan.solid_draws[0] = face_grid_ranges(per_face, skip);
+    const auto [holes, spurious] = mismatches(resolved, plan);
+    EXPECT_GT(holes, 100);
+  }
+}
+
 TEST(RasterNewton, TheVertexStageReadsTheCullMasks) {
   // The same draw with every cell marked for the entry pass (u_cull's first two words of each
   // face all ones): no quad is drawn, so every pixel the reference hits is a hole (the exit
