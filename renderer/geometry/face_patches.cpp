@@ -105,9 +105,9 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
         box[ay] = {double(j) / kPatchGrid, double(j + 1) / kPatchGrid};
         const bool defined = tape.eval_box(box, regs);
         PatchEnclosure& e = patches[static_cast<std::size_t>(j * kPatchGrid + i)];
-        const double k = std::max(length_bound(sum(arm, xx, regs)), length_bound(sum(arm, yy, regs))) +
-                         length_bound(sum(arm, xy, regs));
-        e.curvature = std::isfinite(k) ? k : INFINITY;
+        const glm::dvec3 bend(length_bound(sum(arm, xx, regs)), length_bound(sum(arm, xy, regs)),
+                              length_bound(sum(arm, yy, regs)));
+        for (int c = 0; c < 3; ++c) e.bend[c] = std::isfinite(bend[c]) ? bend[c] : INFINITY;
         const Vec m = sum(point, 0, regs), a = sum(point, 1 + ax, regs), b = sum(point, 1 + ay, regs);
         Vec in = sum(point, 1 + fixed, regs);
         if (face & 1)

@@ -22,9 +22,10 @@ inline constexpr int kPatchGrid = 16;
 /// What holds on all of one patch (interval arithmetic with outward rounding, expr/interval.h;
 /// boxes kept as midpoint ± radius, the radius rounded up).
 struct PatchEnclosure {
-  /// max(|M_xx|, |M_yy|) + |M_xy| over the patch (x, y: the face's free parameters); infinite
-  /// where a second derivative is unbounded (a pole, sqrt at 0).
-  double curvature = 0.0;
+  /// Bounds of |M_xx|, |M_xy|, |M_yy| over the patch (x, y: the face's free parameters; the
+  /// face's bend for chord_error, face_curvature.h); infinite where a second derivative is
+  /// unbounded (a pole, sqrt at 0).
+  glm::dvec3 bend{0.0};
   glm::dvec3 point_mid{0.0}, point_rad{0.0};    // M = Σ P_i f_i (radius infinite where side is 0 for want of an enclosure)
   glm::dvec3 normal_mid{0.0}, normal_rad{0.0};  // n = M_x × M_y (the same)
   /// The sign of n · M_in (M_in: ∂M along the face's fixed parameter, signed into the solid)

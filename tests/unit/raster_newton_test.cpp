@@ -52,7 +52,7 @@ glm::dvec3 face_point(const Solid& solid, int face, double x, double y) {
 }
 
 TEST(RasterNewton, ChordBoundHoldsOnEveryTriangle) {
-  // The growth is ε = K/(4N²) with K from sampled second derivatives: every point of every
+  // The growth is ε = K/(4N²) with K from interval bounds of the second derivatives (face_curvature.h): every point of every
   // chord triangle (both triangles of each quad, random barycentric points) must lie within ε
   // of the face point with the same parameters, and the bound must not be loose by more than
   // the safety factor and the triangle geometry (it is a bound, not a guess of 1e9).
@@ -93,13 +93,17 @@ TEST(RasterNewton, ChordBoundHoldsOnEveryTriangle) {
 
 TEST(RasterNewton, CylinderCurvatureBound) {
   // M = v (2 cos(πu/2), 2 sin(πu/2)) + w (0, 0, 3): on a face w = c, |M_uu| = 2 v (π/2)² ≤
-  // π²/2, |M_uv| = π, M_vv = 0, so sup K = π²/2 + π; the interval enclosure is a bound on it
-  // (at least that, and close: 16 x 16 boxes); on u = c, M is linear in (v, w): K = 0.
+  // π²/2, |M_uv| = π, M_vv = 0, so K = ½(π²/2 + 2π + 0) = π²/4 + π; the interval enclosures
+  // bound it (at least that, and close: 16 x 16 boxes); on u = c, M is linear in (v, w): K = 0;
+  // on the outer face v = 1 only M_uu = π²/2 bends it: K = π²/4, half the former
+  // max(|M_uu|, |M_ww|) + |M_uw|.
   const Solid solid = parse_scene(example("cylinder-sector")).solids[0];
   const std::array<double, 6> k = face_curvature_bounds(solid);
   const double pi = 3.14159265358979;
-  EXPECT_GE(k[4], pi * pi / 2.0 + pi);
-  EXPECT_LE(k[4], 1.1 * (pi * pi / 2.0 + pi));
+  EXPECT_GE(k[4], pi * pi / 4.0 + pi);
+  EXPECT_LE(k[4], 1.1 * (pi * pi / 4.0 + pi));
+  EXPECT_GE(k[3], pi * pi / 4.0);
+  EXPECT_LE(k[3], 1.1 * pi * pi / 4.0);
   EXPECT_NEAR(k[5], k[4], 1e-12);
   EXPECT_NEAR(k[0], 0.0, 1e-12);
   EXPECT_NEAR(k[1], 0.0, 1e-12);
