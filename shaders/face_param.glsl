@@ -10,3 +10,6 @@ vec3 face_uvw(int face, vec2 xy) {
   return vec3(xy.x, xy.y, c);
 }
 
+// The free parameters of face `face` at (u, v, w): face_uvw's inverse on the face.
+vec2 face_xy(int face, vec3 uvw) { return face < 2 ? uvw.yz : face < 4 ? uvw.xz : uvw.xy; }
+

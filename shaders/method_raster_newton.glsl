@@ -28,16 +28,16 @@ uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthe
 uniform int u_solid;
 uniform int u_solid_id;  // its index in the scene (the solid channel): u_solid unless the scene's solids run in several programs
 
-// newton's search on this fragment's face: its five seeds over the bounds span, then `extra`
-// when `use_extra`, each capped like the polish. An accepted root replaces (root, n) when none
+// newton's search on this fragment's face: its first `seeds` seeds over the bounds span
+// (face_seed: 5 or 7), then `extra` when `use_extra`, each capped like the polish. An accepted root replaces (root, n) when none
 // was `found` yet or when it is nearer (entry pass) or farther (exit pass); true when a root is
 // held afterwards.
-bool search_face(vec3 P, vec3 D, vec2 span, bool found, vec3 extra, bool use_extra, inout vec3 root, inout vec3 n,
-                 inout int iterations) {
-  for (int k = 0; k < 6; ++k) {
-    if (k == 5 && !use_extra) break;
+bool search_face(vec3 P, vec3 D, vec2 span, int seeds, bool found, vec3 extra, bool use_extra, inout vec3 root,
+                 inout vec3 n, inout int iterations) {
+  for (int k = 0; k <= seeds; ++k) {
+    if (k == seeds && !use_extra) break;
     vec3 r2, n2, inward2;
-    if (!newton_face_steps(u_solid, v_face, P, D, k < 5 ? face_seed(k, span) : extra, false,
+    if (!newton_face_steps(u_solid, v_face, P, D, k < seeds ? face_seed(k, span) : extra, false,
                            min(u_max_iterations, kPolishIterations), r2, n2, inward2, iterations) ||
         !accept_root(u_solid, v_face, P, D, r2))
       continue;
@@ -78,6 +78,32 @@ bool deflated_root(vec3 P, vec3 D, vec3 seed, vec3 avoid, inout vec3 root, inout
     if (any(isnan(x)) || any(greaterThan(abs(x - 0.5), vec3(2.0)))) return false;
   }
   return false;
+}
+
+// The exit of a ray that is inside the solid just beyond the entering root `root` of `face`:
+// bisection on the inside test (solve_inside.glsl) from there to the far end of the bounds
+// span, then the face nearest the last inside point (march_face), where Newton polishes the
+// bisected point (kept as it is when that fails). True with the exit in (root, n, face);
+// false, leaving them, when the ray is not inside just beyond the root.
+bool exit_beyond(vec3 P, vec3 D, vec2 span, inout vec3 root, inout vec3 n, inout int face, inout int iterations) {
+  float eps = 1e-4 * (span.y - span.x);
+  vec3 q = face_uvw(face, root.xy);
+  if (!(root.z + eps < span.y) || !inside_at(u_solid, P, D, root.z + eps, q, iterations)) return false;
+  float t = bisect_boundary(u_solid, P, D, root.z + eps, span.y, q, iterations);
+  vec3 march_normal;
+  int f = march_face(u_solid, q, D, false, march_normal);
+  vec3 seed = vec3(face_xy(f, clamp(q, 0.0, 1.0)), t), r2, n2, inward2;
+  if (newton_face_steps(u_solid, f, P, D, seed, false, min(u_max_iterations, kPolishIterations), r2, n2, inward2,
+                        iterations) &&
+      accept_root(u_solid, f, P, D, r2) && abs(r2.z - t) <= 1e-3 * (span.y - span.x)) {
+    root = r2;
+    n = n2;
+  } else {
+    root = seed;
+    n = march_normal;
+  }
+  face = f;
+  return true;
 }
 
 // The outputs of a fragment of solid u_solid whose ray enters it at t_in (Lambert shading with
@@ -132,11 +158,11 @@ void polish_fragment(vec3 P, vec3 Q) {
   // span) decides, as for newton itself.
   bool grazing_outside = converged && !found && grazing(n, D);
   if (!found && (v_search_on_failure != 0 || grazing_outside) && solid_span(u_solid, P, Q, span)) {
-    found = search_face(P, D, span, found, seed, false, root, n, iterations);
+    found = search_face(P, D, span, 5, found, seed, false, root, n, iterations);
   }
   // The exit pass: a polish that converged to the face's other crossing of the ray outside the
   // face (the seed nearer that one) gets one more try from the seed mirrored away from it.
-  if (!found && converged && u_raster_pass == 1) {
+  if (EXIT_PASS && !found && converged && u_raster_pass == 1) {
     vec3 r2, n2, inward2;
     if (newton_face_steps(u_solid, v_face, P, D, 2.0 * seed - root, true, min(u_max_iterations, kPolishIterations),
                           r2, n2, inward2, iterations) &&
@@ -154,24 +180,32 @@ void polish_fragment(vec3 P, vec3 Q) {
   // of those seeds may still reach the same crossing of the pair: a sixth seed, the rasterized
   // one mirrored away from the polished root, lies on the other side of the fold.
   if (grazing(n, D) && solid_span(u_solid, P, Q, span)) {
-    search_face(P, D, span, true, 2.0 * seed - root, true, root, n, iterations);
+    search_face(P, D, span, 5, true, 2.0 * seed - root, true, root, n, iterations);
   }
   // The exit pass keeps the farthest root, where the ray leaves the solid (it ends outside it):
   // a polish that reached an entering root, the nearer crossing of a pair across a fold,
   // looks for another root of the face from the same seed with that one deflated (at a
   // sphere's silhouette the exit was otherwise lost, t_out = t_in: 26 pixels of three probe
-  // views of the sphere sector at 320x240, 7 with it). Traces only: images draw no exit pass.
-  if (u_raster_pass == 1 && face_crossing_direction(u_solid, v_face, face_uvw(v_face, root.xy), D) > 0) {
+  // views of the sphere sector at 320x240, 7 with it). When that finds none farther, the ray
+  // is inside the solid beyond that root and leaves it farther on: exit_beyond finds where, as
+  // newton finds the other end of a lone crossing (the cylinder sector seen from theta 0.3,
+  // phi 0.5: its far crossing lies 0.006 inside the border u = 0, and neither deflation nor
+  // newton's seven seeds on the face reach it). Traces only: images draw no exit pass, and
+  // their programs hold none of this (EXIT_PASS).
+  int face = v_face;
+  if (EXIT_PASS && u_raster_pass == 1 && face_crossing_direction(u_solid, v_face, face_uvw(v_face, root.xy), D) > 0) {
     vec3 r2 = root, n2 = n;
     if (deflated_root(P, D, seed, root, r2, n2, iterations) && r2.z > root.z) {
       root = r2;
       n = n2;
+    } else if (solid_span(u_solid, P, Q, span)) {
+      exit_beyond(P, D, span, root, n, face, iterations);
     }
   }
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
   if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it
-  vec3 uvw = face_uvw(v_face, root.xy);
-  write_fragment(D, root.z, root.z, normal, uvw, v_face, uvw, v_face, iterations);
+  vec3 uvw = face_uvw(face, root.xy);
+  write_fragment(D, root.z, root.z, normal, uvw, face, uvw, face, iterations);
 }
 
 void main() {

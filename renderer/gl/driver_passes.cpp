@@ -163,7 +163,7 @@ std::uint64_t Driver::draw_rasterized(const RenderPlan& plan, const std::vector<
   // The exit pass writes only t_out, the exit's parameters and face and the first interval's
   // end: a request that reads none of them (every image: no PNG or EXR channel holds them)
   // draws the entry pass alone; traces that read them (accuracy, peer, bench) draw both.
-  const int passes = (plan.outputs & (kOutDepth | kOutExit | kOutIntervals)) != 0 ? 2 : 1;
+  const int passes = draws_exit_pass(plan.outputs) ? 2 : 1;
   for (int pass = 0; pass < passes && !stop_requested(stop); ++pass) {
     for (GLuint program : programs) {  // which root a fragment keeps (raster-newton)
       const GLint pass_loc = gl_.GetUniformLocation(program, shader::kRasterPass);

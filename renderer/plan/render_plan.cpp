@@ -315,6 +315,7 @@ RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const g
   variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
   variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit | kOutZ)) != 0;
   variant.write_intervals = (outputs & kOutIntervals) != 0;
+  variant.exit_pass = draws_exit_pass(outputs);
   variant.want_normal = (outputs & (kOutColor | kOutColor8 | kOutColorHalf | kOutNormal)) != 0;  // shading or N
   variant.color_unorm8 = (outputs & kOutColor8) != 0;
   variant.color_half = (outputs & kOutColorHalf) != 0 && !variant.color_unorm8;

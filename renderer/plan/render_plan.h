@@ -53,6 +53,11 @@ enum OutputMask : unsigned {
   kOutZ = 1u << 8,         // Z alone, one float per pixel (EXR)
 };
 
+/// Whether a rasterized method (tessellate, raster-newton) draws its exit pass for these
+/// outputs: only t_out, the exit's parameters and face and the first interval's end come from
+/// it, and no image (PNG or EXR channel) holds them; traces (accuracy, peer, bench) read them.
+inline bool draws_exit_pass(unsigned outputs) { return (outputs & (kOutDepth | kOutExit | kOutIntervals)) != 0; }
+
 /// A draw, ready for a backend.
 struct RenderPlan {
   std::string fragment_source;

@@ -78,6 +78,7 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   out += "const bool WANT_PARAMS = " + flag(features.want_params) + ";\n";
   out += "const bool WRITE_DATA = " + flag(features.write_data) + ";\n";
   out += "const bool WRITE_INTERVALS = " + flag(features.write_intervals) + ";\n";
+  out += "const bool EXIT_PASS = " + flag(features.exit_pass) + ";\n";
   out += "const bool COLOR_UNORM8 = " + flag(features.color_unorm8) + ";\n";
   out += "const bool COLOR_HALF = " + flag(features.color_half) + ";\n";
   out += "// Arithmetic type of the planes clip (method_options.precision).\n";

@@ -25,6 +25,9 @@ struct ShaderFeatures {
   bool want_params = true;    // (u, v, w) at entry/exit
   bool write_data = true;     // depth, normal, entry, exit targets
   bool write_intervals = true;
+  /// A rasterized method draws its exit (farthest-root) pass (draws_exit_pass): raster-newton's
+  /// exit-only searches are compiled in (EXIT_PASS) only then, so image programs carry none.
+  bool exit_pass = true;
   bool color_unorm8 = false;  // out_color goes to an 8-bit target: round as encode_png does
   bool color_half = false;    // out_color goes to a half-float target: round to nearest half
   bool derivatives = false;   // solid_eval(): M and dM/du, dM/dv, dM/dw

@@ -188,7 +188,8 @@ TEST(RasterNewton, TheExitPassFindsTheFartherCrossingNearASilhouette) {
   // Three views of the sphere sector at 320x240 (two of it reflected in x = 0) where rays cross
   // the outer sphere twice near its silhouette: the exit pass's fragments there polish to the
   // nearer crossing, and t_out was t_in on 26 pixels (12 + 9 + 5). With the deflated search for
-  // another root the count is 7; the rest is recorded here as known.
+  // another root the count was 7; with exit_beyond (bisection on the inside test beyond an
+  // entering root, as newton finds a lone crossing's other end) it is 0.
   long off = 0;
   for (auto [theta, phi, mirrored] : {std::tuple{5.5, 1.3, false}, {1.7, 0.5, true}, {2.9, 0.5, true}}) {
     nlohmann::json s = example("sphere-sector");
@@ -215,7 +216,7 @@ TEST(RasterNewton, TheExitPassFindsTheFartherCrossingNearASilhouette) {
     }
   }
   std::printf("sphere sector, three views: t_out off on %ld pixels\n", off);
-  EXPECT_LE(off, 7);
+  EXPECT_EQ(off, 0);
 }
 
 TEST(RasterNewton, CoarsestGridStaysExact) {
@@ -358,6 +359,21 @@ TEST(RasterNewton, AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes) {
       EXPECT_EQ(r.depth_off, 0);  // |Δt|·|Q−P| within the tolerance of compare.h (float32 on both paths)
       EXPECT_LE(r.spurious, std::max(newton.spurious, reversed_chords(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h))));
     }
+}
+
+TEST(RasterNewton, OnlyTracesCarryTheExitPass) {
+  // The exit pass's searches (the mirrored seed, deflation, exit_beyond with its inside tests)
+  // are compiled in only where the draw has an exit pass: an image (PNG, EXR) reads no exit
+  // channel, so its program holds none of them; a trace's does.
+  const ResolvedScene resolved = resolve_scene(raster_scene("cylinder-sector", 160, 120));
+  for (unsigned outputs : {unsigned(kOutColor8), unsigned(kOutColorHalf | kOutZ)}) {
+    EXPECT_FALSE(draws_exit_pass(outputs));
+    EXPECT_NE(plan_render(resolved, outputs).fragment_source.find("const bool EXIT_PASS = false;"), std::string::npos);
+  }
+  for (unsigned outputs : {unsigned(kOutDepth), unsigned(kOutExit), unsigned(kOutAll)}) {
+    EXPECT_TRUE(draws_exit_pass(outputs));
+    EXPECT_NE(plan_render(resolved, outputs).fragment_source.find("const bool EXIT_PASS = true;"), std::string::npos);
+  }
 }
 
 TEST(RasterNewton, CameraImagesOnly) {
