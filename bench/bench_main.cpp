@@ -197,6 +197,7 @@ int main(int argc, char** argv) {
                     {"encode_ms", encode_ms},
                     {"mrays_per_s", double(w) * h / render_ms / 1000.0},
                     {"shaded_fraction", plan.rasterized ? json(nullptr) : json(double(last.stats.shaded_pixels) / (double(w) * h))},
+                    {"fragment_invocations", last.stats.fragment_invocations < 0 ? json(nullptr) : json(last.stats.fragment_invocations)},
                     {"renderer", device.renderer()},
                     {"accuracy", accuracy}};
         std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  shaded %5s  t_err_max %s\n",

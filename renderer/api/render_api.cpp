@@ -97,6 +97,7 @@ nlohmann::json stats_json(const RenderOutput& o) {
   return {{"method", to_string(o.method)},     {"solid_methods", std::move(solid_methods)},     {"compile_ms", st.compile_ms}, {"render_ms", st.render_ms},
           {"gpu_ms", st.gpu_ms},              {"readback_ms", st.readback_ms},
           {"shaded_pixels", st.shaded_pixels},
+          {"fragment_invocations", st.fragment_invocations},
           {"encode_ms", o.encode_ms},         {"plan_ms", o.plan_ms},
           {"other_ms", std::max(0.0, o.total_ms - parts)},
           {"total_ms", o.total_ms},           {"cache_hit", st.cache_hit},

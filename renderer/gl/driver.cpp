@@ -24,6 +24,7 @@ double ms_since(Clock::time_point start) {
 }
 constexpr std::size_t kMaxCachedPrograms = 24;
 constexpr GLenum kPackInvertMesa = 0x8758;  // GL_PACK_INVERT_MESA (GL_MESA_pack_invert)
+constexpr GLenum kFragmentShaderInvocations = 0x82F4;  // GL_FRAGMENT_SHADER_INVOCATIONS (GL 4.6)
 
 // Gives freed heap pages back to the system (glibc keeps them otherwise: a compiled and
 // deleted llvmpipe program leaves megabytes of free heap behind, which the soak saw as
@@ -56,6 +57,12 @@ Driver::Driver(std::unique_ptr<Platform> platform, const std::string& program_ca
   gl_.PixelStorei(kPackInvertMesa, GL_TRUE);  // an unknown enum: GL_INVALID_ENUM, nothing set
   pack_invert_ = gl_.GetError() == GL_NO_ERROR;
   if (pack_invert_) gl_.PixelStorei(kPackInvertMesa, GL_FALSE);
+  gl_.GenQueries(1, &invocations_query_);  // a driver without the statistics query: GL_INVALID_ENUM, none counted
+  gl_.BeginQuery(kFragmentShaderInvocations, invocations_query_);
+  gl_.EndQuery(kFragmentShaderInvocations);
+  counts_invocations_ = gl_.GetError() == GL_NO_ERROR;
+  while (gl_.GetError() != GL_NO_ERROR) {
+  }
   context_times_ = platform_->times;
   context_times_.driver_ms = ms_since(start);
   context_times_.total_ms += context_times_.driver_ms;
@@ -66,6 +73,7 @@ Driver::~Driver() {
   for (auto& [key, texture] : textures_) gl_.DeleteTextures(1, &texture);
   if (segment_textures_[0]) gl_.DeleteTextures(2, segment_textures_);
   gl_.DeleteQueries(4, queries_);
+  gl_.DeleteQueries(1, &invocations_query_);
   gl_.DeleteFramebuffers(1, &fbo_);
   gl_.DeleteVertexArrays(1, &vao_);
 }
@@ -385,7 +393,24 @@ Frame Driver::draw(const RenderPlan& plan, const StopToken& stop, DrawStats& sta
   gl_.BindVertexArray(vao_);
   gl_.Viewport(0, 0, plan.width, plan.height);
   const auto start = Clock::now();
-  const std::uint64_t gpu_ns = plan.rasterized ? draw_rasterized(plan, programs, stop) : draw_tiles(plan, stop);
+  std::uint64_t gpu_ns = 0;
+  {
+    // Counted around every draw of the plan; ended also when a draw stops (cancel, deadline).
+    struct Counting {
+      GlApi& gl;
+      bool on;
+      ~Counting() {
+        if (on) gl.EndQuery(kFragmentShaderInvocations);
+      }
+    } counting{gl_, counts_invocations_};
+    if (counting.on) gl_.BeginQuery(kFragmentShaderInvocations, invocations_query_);
+    gpu_ns = plan.rasterized ? draw_rasterized(plan, programs, stop) : draw_tiles(plan, stop);
+  }
+  if (counts_invocations_) {
+    GLuint64 n = 0;
+    gl_.GetQueryObjectui64v(invocations_query_, GL_QUERY_RESULT, &n);
+    stats.fragment_invocations = static_cast<long long>(n);
+  }
   const double whole = static_cast<double>(plan.width) * plan.height;
   double shaded = plan.footprint ? plan.footprint->area() : whole;
   if (!plan.footprint_parts.empty()) {

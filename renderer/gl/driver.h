@@ -92,6 +92,10 @@ class Driver {
   std::map<std::pair<int, GLenum>, GLuint> textures_;
   GLuint attached_[kTargets + 1] = {};  // texture at each colour location now; [kTargets]: depth-stencil
   bool pack_invert_ = false;   // GL_MESA_pack_invert: glReadPixels can write rows top first
+  /// GL_FRAGMENT_SHADER_INVOCATIONS (GL 4.6, ARB_pipeline_statistics_query) counted around each
+  /// draw when the driver has it (DrawStats::fragment_invocations).
+  GLuint invocations_query_ = 0;
+  bool counts_invocations_ = false;
   GLuint segment_textures_[2] = {};
   int target_w_ = 0, target_h_ = 0;
 };

@@ -39,6 +39,11 @@ struct DrawStats {
   double gpu_ms = 0.0;       // GL timestamps around the draws
   double readback_ms = 0.0;
   long long shaded_pixels = 0;  // pixels the fragment program ran for (the screen footprint)
+  /// Fragment-program invocations the driver counted over the draws (GL_FRAGMENT_SHADER_
+  /// INVOCATIONS; llvmpipe counts the lanes of the 4x4 blocks it shades, so partly covered
+  /// blocks count whole): a measure of fragment work that the machine's load does not move.
+  /// -1 where the driver has no such query.
+  long long fragment_invocations = -1;
   bool cache_hit = false;    // the program (every program of the draw) was in this context's memory cache
   int programs_added = 0;    // programs this draw added to the context (compiled or loaded from disk)
   std::string program_source;  // "memory", "disk" (persistent cache: program binary) or "compiled"

@@ -301,6 +301,18 @@ TEST(RasterNewton, CollapsedFacesAreNotDrawn) {
       if (std::find(faces.begin(), faces.end(), f) == faces.end()) expected.push_back(f);
     EXPECT_EQ(drawn, expected);
     EXPECT_EQ(mismatches(resolved, plan), std::make_pair(0L, 0L));
+    // The work that goes: the driver's count of fragment-program invocations (llvmpipe has the
+    // statistics query; a driver without it reports -1 and this part is skipped).
+    if (const long long counted = device().draw(plan).stats.fragment_invocations; counted >= 0) {
+      RenderPlan every = plan;
+      const bool none[6] = {};
+      every.solid_draws[0] = face_grid_ranges(per_face, none);
+      const long long all_faces = device().draw(every).stats.fragment_invocations;
+      std::printf("%s: %lld fragment invocations, %lld with the collapsed faces drawn\n", name.c_str(), counted, all_faces);
+      EXPECT_GT(counted, 0);
+      EXPECT_LT(counted, all_faces);
+      EXPECT_EQ(mismatches(resolved, every), std::make_pair(0L, 0L));  // the same pixels either way
+    }
     bool skip[6] = {};
     for (int f : faces) skip[f] = true;
     skip[3] = true;
