@@ -28,16 +28,16 @@ uniform int u_raster_pass;  // 0: the nearest root wins (GL_LESS), 1: the farthe
 uniform int u_solid;
 uniform int u_solid_id;  // its index in the scene (the solid channel): u_solid unless the scene's solids run in several programs
 
-// newton's search on this fragment's face: its first `seeds` seeds over the bounds span
-// (face_seed: 5 or 7), then `extra` when `use_extra`, each capped like the polish. An accepted root replaces (root, n) when none
+// newton's search on this fragment's face: its five seeds over the bounds span, then `extra`
+// when `use_extra`, each capped like the polish. An accepted root replaces (root, n) when none
 // was `found` yet or when it is nearer (entry pass) or farther (exit pass); true when a root is
 // held afterwards.
-bool search_face(vec3 P, vec3 D, vec2 span, int seeds, bool found, vec3 extra, bool use_extra, inout vec3 root,
-                 inout vec3 n, inout int iterations) {
-  for (int k = 0; k <= seeds; ++k) {
-    if (k == seeds && !use_extra) break;
+bool search_face(vec3 P, vec3 D, vec2 span, bool found, vec3 extra, bool use_extra, inout vec3 root, inout vec3 n,
+                 inout int iterations) {
+  for (int k = 0; k < 6; ++k) {
+    if (k == 5 && !use_extra) break;
     vec3 r2, n2, inward2;
-    if (!newton_face_steps(u_solid, v_face, P, D, k < seeds ? face_seed(k, span) : extra, false,
+    if (!newton_face_steps(u_solid, v_face, P, D, k < 5 ? face_seed(k, span) : extra, false,
                            min(u_max_iterations, kPolishIterations), r2, n2, inward2, iterations) ||
         !accept_root(u_solid, v_face, P, D, r2))
       continue;
@@ -48,62 +48,6 @@ bool search_face(vec3 P, vec3 D, vec2 span, int seeds, bool found, vec3 extra, b
     }
   }
   return found;
-}
-
-// Newton on this fragment's face from `seed`, deflated at `avoid` (a root already found): each
-// step of Newton's method on F / |x - avoid|^2 is the plain step u = J^-1 F divided by
-// 1 - 2 (x - avoid) . u / |x - avoid|^2 (Sherman-Morrison on the deflated Jacobian), which
-// steers the iterate away from `avoid` and towards another root. True with an accepted root
-// (inside the watertight band, apart from `avoid`) in `root` and its normal in `n`.
-bool deflated_root(vec3 P, vec3 D, vec3 seed, vec3 avoid, inout vec3 root, inout vec3 n, inout int iterations) {
-  vec3 x = seed;
-  float residual_tol = face_residual_tolerance(P, D);
-  for (int i = 0; i < kPolishIterations; ++i) {
-    mat3 dM;
-    vec3 F, a, b;
-    if (!face_system(u_solid, v_face, P, D, x, F, dM, a, b)) return false;
-    vec3 u = inverse(mat3(a, b, -D)) * F;
-    vec3 away = x - avoid;
-    float d2 = dot(away, away);
-    iterations += 1;
-    if (length(F) <= residual_tol && d2 > 1e-8) {
-      vec3 r = x - u;
-      if (!accept_root(u_solid, v_face, P, D, r)) return false;
-      root = r;
-      n = cross(a, b);
-      return true;
-    }
-    float scale = 1.0 - 2.0 * dot(away, u) / max(d2, 1e-30);
-    x -= abs(scale) > 1e-6 ? u / scale : u;
-    if (any(isnan(x)) || any(greaterThan(abs(x - 0.5), vec3(2.0)))) return false;
-  }
-  return false;
-}
-
-// The exit of a ray that is inside the solid just beyond the entering root `root` of `face`:
-// bisection on the inside test (solve_inside.glsl) from there to the far end of the bounds
-// span, then the face nearest the last inside point (march_face), where Newton polishes the
-// bisected point (kept as it is when that fails). True with the exit in (root, n, face);
-// false, leaving them, when the ray is not inside just beyond the root.
-bool exit_beyond(vec3 P, vec3 D, vec2 span, inout vec3 root, inout vec3 n, inout int face, inout int iterations) {
-  float eps = 1e-4 * (span.y - span.x);
-  vec3 q = face_uvw(face, root.xy);
-  if (!(root.z + eps < span.y) || !inside_at(u_solid, P, D, root.z + eps, q, iterations)) return false;
-  float t = bisect_boundary(u_solid, P, D, root.z + eps, span.y, q, iterations);
-  vec3 march_normal;
-  int f = march_face(u_solid, q, D, false, march_normal);
-  vec3 seed = vec3(face_xy(f, clamp(q, 0.0, 1.0)), t), r2, n2, inward2;
-  if (newton_face_steps(u_solid, f, P, D, seed, false, min(u_max_iterations, kPolishIterations), r2, n2, inward2,
-                        iterations) &&
-      accept_root(u_solid, f, P, D, r2) && abs(r2.z - t) <= 1e-3 * (span.y - span.x)) {
-    root = r2;
-    n = n2;
-  } else {
-    root = seed;
-    n = march_normal;
-  }
-  face = f;
-  return true;
 }
 
 // The outputs of a fragment of solid u_solid whose ray enters it at t_in (Lambert shading with
@@ -158,11 +102,12 @@ void polish_fragment(vec3 P, vec3 Q) {
   // span) decides, as for newton itself.
   bool grazing_outside = converged && !found && grazing(n, D);
   if (!found && (v_search_on_failure != 0 || grazing_outside) && solid_span(u_solid, P, Q, span)) {
-    found = search_face(P, D, span, 5, found, seed, false, root, n, iterations);
+    found = search_face(P, D, span, found, seed, false, root, n, iterations);
   }
   // The exit pass: a polish that converged to the face's other crossing of the ray outside the
   // face (the seed nearer that one) gets one more try from the seed mirrored away from it.
-  if (EXIT_PASS && !found && converged && u_raster_pass == 1) {
+#ifdef RASTER_EXIT_PASS
+  if (!found && converged && u_raster_pass == 1) {
     vec3 r2, n2, inward2;
     if (newton_face_steps(u_solid, v_face, P, D, 2.0 * seed - root, true, min(u_max_iterations, kPolishIterations),
                           r2, n2, inward2, iterations) &&
@@ -172,6 +117,7 @@ void polish_fragment(vec3 P, vec3 Q) {
       found = true;
     }
   }
+#endif
   if (!found) discard;
   // Near a silhouette of the face the ray meets it twice, and both crossings may lie over one
   // chord triangle, whose plane seeds only one of them: a grazing root sends the fragment to
@@ -180,7 +126,7 @@ void polish_fragment(vec3 P, vec3 Q) {
   // of those seeds may still reach the same crossing of the pair: a sixth seed, the rasterized
   // one mirrored away from the polished root, lies on the other side of the fold.
   if (grazing(n, D) && solid_span(u_solid, P, Q, span)) {
-    search_face(P, D, span, 5, true, 2.0 * seed - root, true, root, n, iterations);
+    search_face(P, D, span, true, 2.0 * seed - root, true, root, n, iterations);
   }
   // The exit pass keeps the farthest root, where the ray leaves the solid (it ends outside it):
   // a polish that reached an entering root, the nearer crossing of a pair across a fold,
@@ -191,17 +137,19 @@ void polish_fragment(vec3 P, vec3 Q) {
   // newton finds the other end of a lone crossing (the cylinder sector seen from theta 0.3,
   // phi 0.5: its far crossing lies 0.006 inside the border u = 0, and neither deflation nor
   // newton's seven seeds on the face reach it). Traces only: images draw no exit pass, and
-  // their programs hold none of this (EXIT_PASS).
+  // their programs hold none of this (RASTER_EXIT_PASS, shader_codegen.cpp).
   int face = v_face;
-  if (EXIT_PASS && u_raster_pass == 1 && face_crossing_direction(u_solid, v_face, face_uvw(v_face, root.xy), D) > 0) {
+#ifdef RASTER_EXIT_PASS
+  if (u_raster_pass == 1 && face_crossing_direction(u_solid, v_face, face_uvw(v_face, root.xy), D) > 0) {
     vec3 r2 = root, n2 = n;
-    if (deflated_root(P, D, seed, root, r2, n2, iterations) && r2.z > root.z) {
+    if (deflated_root(u_solid, v_face, P, D, seed, root, kPolishIterations, r2, n2, iterations) && r2.z > root.z) {
       root = r2;
       n = n2;
     } else if (solid_span(u_solid, P, Q, span)) {
-      exit_beyond(P, D, span, root, n, face, iterations);
+      exit_beyond(u_solid, P, D, span, kPolishIterations, root, n, face, iterations);
     }
   }
+#endif
   vec3 normal = length(n) > 0.0 ? normalize(n) : -normalize(D);
   if (dot(normal, D) > 0.0) normal = -normal;  // against the ray, as newton reports it
   vec3 uvw = face_uvw(face, root.xy);

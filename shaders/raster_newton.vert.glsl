@@ -164,8 +164,9 @@ void hull_vertex(int solid, int index) {
 
 // Quad q of a face has an edge far shorter than its longest while the quad itself keeps an
 // area: the face's parametrization collapses there (a pole, an apex), where Newton's polish
-// from a seed near the collapse may leave the face. A face collapsed as a whole (an edge of
-// the solid, e.g. a cylinder's axis) has no area and no root: its fragments need no search.
+// from a seed near the collapse may leave the face. (A face collapsed as a whole, an edge of
+// the solid such as a cylinder's axis, has no area and no root, and is not drawn:
+// RenderPlan::solid_draws.)
 int quad_collapses(int solid, int face, ivec2 q, float h) {
   vec3 p00 = solid_point(solid, face_uvw(face, vec2(q) * h));
   vec3 p10 = solid_point(solid, face_uvw(face, vec2(q + ivec2(1, 0)) * h));

@@ -61,7 +61,7 @@ Driver::Driver(std::unique_ptr<Platform> platform, const std::string& program_ca
   gl_.BeginQuery(kFragmentShaderInvocations, invocations_query_);
   gl_.EndQuery(kFragmentShaderInvocations);
   counts_invocations_ = gl_.GetError() == GL_NO_ERROR;
-  while (gl_.GetError() != GL_NO_ERROR) {
+  for (int k = 0; k < 8 && gl_.GetError() != GL_NO_ERROR; ++k) {
   }
   context_times_ = platform_->times;
   context_times_.driver_ms = ms_since(start);

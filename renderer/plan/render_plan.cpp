@@ -315,7 +315,7 @@ RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const g
   variant.want_params = (outputs & (kOutEntry | kOutExit)) != 0;
   variant.write_data = (outputs & (kOutDepth | kOutNormal | kOutEntry | kOutExit | kOutZ)) != 0;
   variant.write_intervals = (outputs & kOutIntervals) != 0;
-  variant.exit_pass = draws_exit_pass(outputs);
+  variant.exit_pass = method_info(method).rasterized && draws_exit_pass(outputs);
   variant.want_normal = (outputs & (kOutColor | kOutColor8 | kOutColorHalf | kOutNormal)) != 0;  // shading or N
   variant.color_unorm8 = (outputs & kOutColor8) != 0;
   variant.color_half = (outputs & kOutColorHalf) != 0 && !variant.color_unorm8;
@@ -375,7 +375,7 @@ RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const g
   if (plan.rasterized) {
     const int n = tessellation_for(method, scene.method_options);
     u.push_back(ints("u_tessellation", 1, {n}));
-    for (std::size_t s = 0; s < resolved.solid_methods.size(); ++s) {  // 6 faces x N² quads, or a hull's 56 corner triples
+    for (std::size_t s = 0; s < resolved.solid_methods.size(); ++s) {  // the faces with area (N² quads each), or a hull's 56 corner triples
       const bool hull = method == Method::RasterNewton && resolved.solid_methods[s] == Method::Planes;
       plan.solid_draws.push_back(hull ? std::vector<VertexRange>{{0, kHullVertices}}
                                       : face_grid_ranges(method_info(method).vertices_per_quad * n * n,

@@ -78,7 +78,6 @@ std::string generate_solids_glsl(const std::vector<Solid>& solids, const ShaderF
   out += "const bool WANT_PARAMS = " + flag(features.want_params) + ";\n";
   out += "const bool WRITE_DATA = " + flag(features.write_data) + ";\n";
   out += "const bool WRITE_INTERVALS = " + flag(features.write_intervals) + ";\n";
-  out += "const bool EXIT_PASS = " + flag(features.exit_pass) + ";\n";
   out += "const bool COLOR_UNORM8 = " + flag(features.color_unorm8) + ";\n";
   out += "const bool COLOR_HALF = " + flag(features.color_half) + ";\n";
   out += "// Arithmetic type of the planes clip (method_options.precision).\n";
@@ -247,6 +246,11 @@ std::string assemble_fragment_program(const std::vector<Solid>& solids, Method m
     if (!features.hull_solids.empty())  // the closed form for the hull solids, renamed
       program += "#define method_intersect planes_intersect\n#define method_normal planes_normal\n" +
                  shader_file(method_file(Method::Planes)) + "\n#undef method_intersect\n#undef method_normal\n\n";
+    // raster-newton's exit-pass searches, only where the draw has an exit pass (never for
+    // hulls, drawn in the entry pass alone): an image's program holds none of their text.
+    if (method == Method::RasterNewton && features.exit_pass && features.hull_solids.empty())
+      program += "#define RASTER_EXIT_PASS\n" + shader_file("solve_inside.glsl") + "\n" +
+                 shader_file("raster_newton_exit.glsl") + "\n";
     program += shader_file(method_file(method)) + "\n";
   } else {
     program += per_solid_methods(features.solid_methods);

@@ -26,7 +26,8 @@ struct ShaderFeatures {
   bool write_data = true;     // depth, normal, entry, exit targets
   bool write_intervals = true;
   /// A rasterized method draws its exit (farthest-root) pass (draws_exit_pass): raster-newton's
-  /// exit-only searches are compiled in (EXIT_PASS) only then, so image programs carry none.
+  /// exit-only searches and solve_inside.glsl are in its program (RASTER_EXIT_PASS) only then,
+  /// so an image's program holds none of their text.
   bool exit_pass = true;
   bool color_unorm8 = false;  // out_color goes to an 8-bit target: round as encode_png does
   bool color_half = false;    // out_color goes to a half-float target: round to nearest half

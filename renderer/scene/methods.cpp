@@ -19,7 +19,7 @@ const std::vector<MethodInfo>& methods() {
       {Method::Tessellate, "tessellate", "method_tessellate.glsl", {}, true,
        "baseline: faces cut into N x N quads (method_options.tessellation), rasterized with a depth test", true,
        MethodInfo::Runs::Gpu, "tessellate.vert.glsl", 6, 32},
-      {Method::RasterNewton, "raster-newton", "method_raster_newton.glsl", {"solve_face.glsl", "solve_inside.glsl"}, true,
+      {Method::RasterNewton, "raster-newton", "method_raster_newton.glsl", {"solve_face.glsl"}, true,
        "a coarse tessellation grown by its chord error, rasterized; each fragment's point polished by Newton "
        "on its face (analytic Jacobian)", true,
        MethodInfo::Runs::Gpu, "raster_newton.vert.glsl", 42, 8},

@@ -55,7 +55,7 @@ TEST(RasterNewton, ChordBoundHoldsOnEveryTriangle) {
   // The growth is ε = K/(4N²) with K from interval bounds of the second derivatives (face_curvature.h): every point of every
   // chord triangle (both triangles of each quad, random barycentric points) must lie within ε
   // of the face point with the same parameters, and the bound must not be loose by more than
-  // the safety factor and the triangle geometry (it is a bound, not a guess of 1e9).
+  // the interval enclosures and the triangle geometry allow (it is a bound, not a guess of 1e9).
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism"}) {
@@ -189,10 +189,13 @@ TEST(RasterNewton, TheExitPassFindsTheFartherCrossingNearASilhouette) {
   // the outer sphere twice near its silhouette: the exit pass's fragments there polish to the
   // nearer crossing, and t_out was t_in on 26 pixels (12 + 9 + 5). With the deflated search for
   // another root the count was 7; with exit_beyond (bisection on the inside test beyond an
-  // entering root, as newton finds a lone crossing's other end) it is 0.
+  // entering root, as newton finds a lone crossing's other end) it is 0. A fourth view, of the
+  // cylinder sector, lost its far crossings (0.006 inside the border u = 0 of its outer face) to
+  // the tighter chord bound's narrower growth before exit_beyond: 5 pixels.
   long off = 0;
-  for (auto [theta, phi, mirrored] : {std::tuple{5.5, 1.3, false}, {1.7, 0.5, true}, {2.9, 0.5, true}}) {
-    nlohmann::json s = example("sphere-sector");
+  for (auto [name, theta, phi, mirrored] : {std::tuple{"sphere-sector", 5.5, 1.3, false}, {"sphere-sector", 1.7, 0.5, true},
+                                            {"sphere-sector", 2.9, 0.5, true}, {"cylinder-sector", 0.3, 0.5, false}}) {
+    nlohmann::json s = example(name);
     s["camera"]["orbit"]["theta"] = theta;
     s["camera"]["orbit"]["phi"] = phi;
     if (mirrored)
@@ -207,7 +210,7 @@ TEST(RasterNewton, TheExitPassFindsTheFartherCrossingNearASilhouette) {
     for (int y = 0; y < cam.height; ++y)
       for (int x = 0; x < cam.width; ++x) segments.push_back(float_rounded(pixel_segment(cam, x, y)));
     const auto ref = reference_intersect_scene(resolved.scene.solids, segments);
-    const double size = 2.0;  // the sector's radius: the tolerance of compare.h, 1e-4 of it
+    const double size = 2.0;  // both sectors' radius: the tolerance of compare.h, 1e-4 of it
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const SegmentHit h = hit_from_frame(frame, i);
       if (h.hit && ref[i].hit &&
@@ -215,7 +218,7 @@ TEST(RasterNewton, TheExitPassFindsTheFartherCrossingNearASilhouette) {
         ++off;
     }
   }
-  std::printf("sphere sector, three views: t_out off on %ld pixels\n", off);
+  std::printf("sphere sector (three views) and cylinder sector (one): t_out off on %ld pixels\n", off);
   EXPECT_EQ(off, 0);
 }
 
@@ -310,7 +313,7 @@ TEST(RasterNewton, CollapsedFacesAreNotDrawn) {
       const long long all_faces = device().draw(every).stats.fragment_invocations;
       std::printf("%s: %lld fragment invocations, %lld with the collapsed faces drawn\n", name.c_str(), counted, all_faces);
       EXPECT_GT(counted, 0);
-      EXPECT_LT(counted, all_faces);
+      EXPECT_GT(double(all_faces), 1.5 * double(counted));  // about 2x on llvmpipe
       EXPECT_EQ(mismatches(resolved, every), std::make_pair(0L, 0L));  // the same pixels either way
     }
     bool skip[6] = {};
@@ -374,17 +377,21 @@ TEST(RasterNewton, AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes) {
 }
 
 TEST(RasterNewton, OnlyTracesCarryTheExitPass) {
-  // The exit pass's searches (the mirrored seed, deflation, exit_beyond with its inside tests)
-  // are compiled in only where the draw has an exit pass: an image (PNG, EXR) reads no exit
-  // channel, so its program holds none of them; a trace's does.
+  // The exit pass's searches (the mirrored seed, deflation, exit_beyond with solve_inside.glsl's
+  // inside tests) are in the program only where the draw has an exit pass: an image (PNG, EXR)
+  // reads no exit channel, so its program holds none of their text; a trace's does.
   const ResolvedScene resolved = resolve_scene(raster_scene("cylinder-sector", 160, 120));
   for (unsigned outputs : {unsigned(kOutColor8), unsigned(kOutColorHalf | kOutZ)}) {
     EXPECT_FALSE(draws_exit_pass(outputs));
-    EXPECT_NE(plan_render(resolved, outputs).fragment_source.find("const bool EXIT_PASS = false;"), std::string::npos);
+    const std::string source = plan_render(resolved, outputs).fragment_source;
+    for (const char* absent : {"#define RASTER_EXIT_PASS", "bool exit_beyond(", "float bisect_boundary(", "bool deflated_root("})
+      EXPECT_EQ(source.find(absent), std::string::npos) << absent;
   }
   for (unsigned outputs : {unsigned(kOutDepth), unsigned(kOutExit), unsigned(kOutAll)}) {
     EXPECT_TRUE(draws_exit_pass(outputs));
-    EXPECT_NE(plan_render(resolved, outputs).fragment_source.find("const bool EXIT_PASS = true;"), std::string::npos);
+    const std::string source = plan_render(resolved, outputs).fragment_source;
+    for (const char* present : {"#define RASTER_EXIT_PASS", "bool exit_beyond(", "float bisect_boundary(", "bool deflated_root("})
+      EXPECT_NE(source.find(present), std::string::npos) << present;
   }
 }
 
