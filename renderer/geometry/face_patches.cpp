@@ -18,6 +18,7 @@ using Vec = std::array<Interval, 3>;
 Interval add(Interval a, Interval b) { return expr::apply_interval(Op::Add, a, b); }
 Interval sub(Interval a, Interval b) { return expr::apply_interval(Op::Sub, a, b); }
 Interval mul(Interval a, Interval b) { return expr::apply_interval(Op::Mul, a, b); }
+Vec add(const Vec& a, const Vec& b) { return {add(a[0], b[0]), add(a[1], b[1]), add(a[2], b[2])}; }
 Interval dot(const Vec& a, const Vec& b) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
 Vec cross(const Vec& a, const Vec& b) {
   return {sub(mul(a[1], b[2]), mul(a[2], b[1])), sub(mul(a[2], b[0]), mul(a[0], b[2])),
@@ -44,6 +45,26 @@ void mid_rad(const Vec& v, glm::dvec3& mid, glm::dvec3& rad) {
     const double r = std::max(v[c].hi - mid[c], mid[c] - v[c].lo);
     rad[c] = std::nextafter(r, std::numeric_limits<double>::infinity());
   }
+}
+
+// The sign of n · in on all of the patch, by more than 1e-6 of the bound on |n|·|in|; 0 where
+// not proved.
+int side_sign(const Vec& n, const Vec& in) {
+  const Interval side = dot(n, in);
+  const double margin = 1e-6 * length_bound(n) * length_bound(in);
+  return side.lo > margin ? 1 : side.hi < -margin ? -1 : 0;
+}
+
+// A vector field F vanishes on a border of the patch (its enclosure there, `on_border`, is
+// below 1e-200 of the bound on its derivative across the border into the patch, `derivative`):
+// F(s) = F(border) + s·∂F(ξ) with s > 0 the distance from the border, so off the border F has
+// the direction of a vector of `derivative`'s enclosure, the border's rounding aside. That
+// rounding (its enclosure, ~1e-320 for an exact zero) matters only closer to the border than
+// 1e-200 / 1e-6 of the patch's width, a strip narrower than float32's smallest value: the
+// fragment stage has no parameter there other than the border itself.
+bool vanishes(const Vec& on_border, const Vec& derivative) {
+  if (!finite(on_border) || !finite(derivative)) return false;
+  return length_bound(on_border) <= 1e-200 * length_bound(derivative);
 }
 
 // Second-derivative pairs (a, b) of (u, v, w), a ≤ b; index of (a, b) in this list.
@@ -112,16 +133,46 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
         Vec in = sum(point, 1 + fixed, regs);
         if (face & 1)
           for (Interval& x : in) x = expr::negate(x);
-        const Vec n = cross(a, b);
+        Vec n = cross(a, b);
         if (!defined || !finite(m) || !finite(n) || !finite(in)) {  // side 0: nothing proved
           e.point_rad = e.normal_rad = glm::dvec3(INFINITY);
           continue;
         }
+        e.side = side_sign(n, in);
+        // A patch along the face's border where n or M_in vanishes (an axis, a pole, a
+        // face's apex): the sign of each, off the border, is that of its derivative across it.
+        for (int border = 0; border < 4 && e.side == 0; ++border) {
+          const int across = border < 2 ? ax : ay;  // the parameter the border fixes
+          const int index = border < 2 ? i : j;
+          const bool high = border & 1;  // the border at 1 (the first patch's at 0)
+          if (index != (high ? kPatchGrid - 1 : 0)) continue;
+          Interval edge[3] = {box[0], box[1], box[2]};
+          edge[across] = Interval::point(high ? 1.0 : 0.0);
+          std::vector<Interval> edge_regs;
+          if (!tape.eval_box(edge, edge_regs)) continue;
+          Vec in_edge = sum(point, 1 + fixed, edge_regs);
+          const Vec n_edge = cross(sum(point, 1 + ax, edge_regs), sum(point, 1 + ay, edge_regs));
+          // Toward the patch from the border: +d/d(across) at 0, -d/d(across) at 1.
+          auto inward = [&](Vec v) {
+            if (high)
+              for (Interval& x : v) x = expr::negate(x);
+            return v;
+          };
+          const Vec a_t = sum(arm, 4 + pair_index(ax, across), regs), b_t = sum(arm, 4 + pair_index(ay, across), regs);
+          const Vec n_t = inward(add(cross(a_t, b), cross(a, b_t)));  // ∂n across, into the patch
+          Vec in_t = sum(arm, 4 + pair_index(fixed, across), regs);
+          if (face & 1)
+            for (Interval& x : in_t) x = expr::negate(x);
+          in_t = inward(in_t);
+          Vec n_sign = n, in_sign = in;
+          if (vanishes(n_edge, n_t)) n_sign = n_t;
+          if (vanishes(in_edge, in_t)) in_sign = in_t;
+          if (!finite(n_sign) || !finite(in_sign)) continue;
+          e.side = side_sign(n_sign, in_sign);
+          if (e.side != 0) n = n_sign;
+        }
         mid_rad(m, e.point_mid, e.point_rad);
         mid_rad(n, e.normal_mid, e.normal_rad);
-        const Interval side = dot(n, in);
-        const double margin = 1e-6 * length_bound(n) * length_bound(in);
-        e.side = side.lo > margin ? 1 : side.hi < -margin ? -1 : 0;
       }
   }
   return out;

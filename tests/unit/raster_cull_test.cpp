@@ -56,8 +56,21 @@ bool marked(const std::vector<int>& masks, std::size_t solid, int face, int pass
 struct Tally {
   int marked[2] = {0, 0};  // cells, per pass
   int cells = 0;
-  int violations = 0;      // samples of a marked cell that cross the other way
+  int violations = 0;      // samples of a marked cell that cross the other way, or undecided inside the face
+  int on_collapse = 0;     // samples on the face's border where its crossing is undecided (an axis, a pole)
 };
+
+// The crossing at (x, y) of a face, or where it is undecided on the face's border (n or M_in
+// vanishes there: an axis, a pole), the crossing 1e-9 into the face from it, which the masks
+// stand for there; `on_collapse` tells which.
+int crossing_or_limit(const Solid& solid, int face, double x, double y, const ResolvedCamera& cam, bool& on_collapse) {
+  const int c = crossing_at(solid, face, x, y, cam);
+  const bool border = x == 0.0 || x == 1.0 || y == 0.0 || y == 1.0;
+  on_collapse = c == 0 && border;
+  if (!on_collapse) return c;
+  const double in = 1e-9;
+  return crossing_at(solid, face, x == 0.0 ? in : x == 1.0 ? 1.0 - in : x, y == 0.0 ? in : y == 1.0 ? 1.0 - in : y, cam);
+}
 
 // Checks `masks` against the rays of `cam`: 9 x 9 samples per marked cell, borders included.
 Tally check(const ResolvedScene& r, const std::vector<int>& masks, const ResolvedCamera& cam) {
@@ -73,7 +86,9 @@ Tally check(const ResolvedScene& r, const std::vector<int>& masks, const Resolve
           for (int a = 0; a <= 8; ++a)
             for (int b = 0; b <= 8; ++b) {
               const double x = (cell % kCullCells + a / 8.0) / kCullCells, y = (cell / kCullCells + b / 8.0) / kCullCells;
-              if (crossing_at(r.scene.solids[s], face, x, y, cam) != want) ++t.violations;
+              bool on_collapse = false;
+              if (crossing_or_limit(r.scene.solids[s], face, x, y, cam, on_collapse) != want) ++t.violations;
+              t.on_collapse += on_collapse;
             }
         }
       }
@@ -98,10 +113,39 @@ TEST(RasterCull, MarkedCellsHoldOnlyTheCrossingsTheirPassSkips) {
       const Tally t = check(r, masks, r.camera);
       EXPECT_EQ(t.violations, 0);
       // Not vacuous: a closed solid turns about half its surface away in each pass (marked
-      // here: 110-256 cells of 384 for the entry pass, 56-184 for the exit pass).
+      // here: 128-256 cells of 384 for the entry pass, 64-192 for the exit pass).
       EXPECT_GT(t.marked[0], t.cells / 4);
       EXPECT_GT(t.marked[1], t.cells / 8);
     }
+}
+
+int marked_cells(const std::vector<int>& masks, int face, int pass) {
+  int n = 0;
+  for (int cell = 0; cell < kCullCells * kCullCells; ++cell) n += marked(masks, 0, face, pass, cell);
+  return n;
+}
+
+TEST(RasterCull, CellsAlongAnAxisOrAPoleAreProvedOffIt) {
+  // Where n = M_x × M_y or M_in vanishes on a face's border (the cylinder sector's axis v = 0,
+  // the sphere sector's pole w = 0 and centre v = 0), the interval sign there is 0; its
+  // derivative across the border proves the cells next to it (face_patches.cpp, vanishes). The
+  // cylinder's back faces u = 0, u = 1 (M_in = ∂M/∂u = 0 on the axis) and w = 0 (n = 0 at
+  // its centre) were 56 of 64 cells without it, and a quad next to an unmarked cell is drawn.
+  const ResolvedScene cylinder = resolve_scene(parse_scene(example("cylinder-sector")));
+  const std::vector<int> c = raster_cull_masks(cylinder);
+  for (int face : {0, 1, 4}) EXPECT_EQ(marked_cells(c, face, 0), 64) << "cylinder face " << face;
+  EXPECT_EQ(marked_cells(c, 5, 1), 64) << "cylinder top, exit pass";
+  const Tally tc = check(cylinder, c, cylinder.camera);
+  EXPECT_EQ(tc.violations, 0);
+  EXPECT_GT(tc.on_collapse, 0);  // the axis samples, decided 1e-9 off it
+  // The sphere sector: its sphere's pole row (exit pass) and the quarter disks' rows along the
+  // z axis; the corner cell of u = 0 and u = 1 at the centre, where both vanish, stays unproved.
+  const ResolvedScene sphere = resolve_scene(parse_scene(example("sphere-sector")));
+  const std::vector<int> m = raster_cull_masks(sphere);
+  EXPECT_EQ(marked_cells(m, 3, 1), 64);
+  EXPECT_EQ(marked_cells(m, 5, 0), 64);
+  for (int face : {0, 1}) EXPECT_EQ(marked_cells(m, face, 0), 63) << "sphere face " << face;
+  EXPECT_EQ(check(sphere, m, sphere.camera).violations, 0);
 }
 
 TEST(RasterCull, TheCheckFindsMasksProvedForTheOppositeEye) {
