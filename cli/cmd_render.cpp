@@ -1,6 +1,8 @@
 // `tpps render SCENE.json|- -o OUT.png|OUT.exr|-`: one scene to one image file, or to stdout.
 #include <unistd.h>
 
+#include <chrono>
+#include <future>
 #include <iostream>
 
 #include "cli/cli_common.h"
@@ -63,17 +65,26 @@ int run_render(const RenderArgs& a) {
   if (a.output == "-" && ::isatty(STDOUT_FILENO))
     throw UserError("-o", "refusing to write a binary image to a terminal; redirect stdout or name a file",
                     "bad_output");
+  const auto start = std::chrono::steady_clock::now();
   nlohmann::json request = parse_json_text(read_input(a.scene));
   apply_overrides(request, a, sets);
-  Scene scene = parse_scene(request);
+  const Scene scene = parse_scene(request);
+  // The plan is made on a thread of its own while the GL context comes up (the device's
+  // constructor waits for its render thread): the two do not depend on each other, and in a
+  // fresh process each takes tens of milliseconds (a curved solid's enclosures, loading Mesa).
+  std::future<PreparedFrame> prepared = std::async(std::launch::async, [&scene] { return prepare_render(scene); });
   RenderDevice device(backend_options(a.backend));
-  RenderOutput out = render_scene(device, scene);
+  RenderOutput out = render_prepared(device, prepared.get(), scene.image);
   if (a.output == "-") {
     write_stdout(out.bytes);
   } else {
     write_file_atomic(a.output, out.bytes);
   }
-  if (a.stats) std::cerr << stats_json(out).dump() << "\n";
+  if (a.stats) {
+    nlohmann::json stats = stats_json(out);
+    stats["command_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << stats.dump() << "\n";
+  }
   if (a.output != "-") std::cout << a.output << "\n";
   return kExitOk;
 }

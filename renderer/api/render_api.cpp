@@ -54,11 +54,17 @@ RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image) {
   return out;
 }
 
-RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop) {
+RenderOutput render_prepared(RenderDevice& device, PreparedFrame prepared, const ImageOptions& image,
+                             const gl::StopToken& stop) {
   const auto start = Clock::now();
-  RenderOutput out = encode_rendered(draw_frame(device, prepare_render(scene, stop), stop), scene.image);
-  out.total_ms = ms_since(start);
+  const double plan_ms = prepared.plan_ms;
+  RenderOutput out = encode_rendered(draw_frame(device, std::move(prepared), stop), image);
+  out.total_ms = plan_ms + ms_since(start);
   return out;
+}
+
+RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop) {
+  return render_prepared(device, prepare_render(scene, stop), scene.image, stop);
 }
 
 nlohmann::json hit_json(const SegmentHit& h) {

@@ -36,7 +36,12 @@ PreparedFrame prepare_render(const Scene& scene, const gl::StopToken& stop = {})
 /// Encodes a drawn frame as `image` says (format, channels, compression): the caller's thread.
 RenderOutput encode_rendered(RenderedFrame&& drawn, const ImageOptions& image);
 
-/// prepare_render, draw_frame and encode_rendered in one call (CLI, tests).
+/// draw_frame and encode_rendered for a frame prepared beforehand (the CLI prepares it while
+/// the GL context comes up); total_ms counts the plan's plan_ms and what follows it here.
+RenderOutput render_prepared(RenderDevice& device, PreparedFrame prepared, const ImageOptions& image,
+                             const gl::StopToken& stop = {});
+
+/// prepare_render and render_prepared in one call (tests, tools).
 RenderOutput render_scene(RenderDevice& device, const Scene& scene, const gl::StopToken& stop = {});
 
 /// One result object of the intersect answer.

@@ -94,6 +94,11 @@ def second_process(scene):
     first = render(scene, a, TPPS_CACHE_DIR=CACHE)
     expect_compiled(first, "first process")
     check(first["context_ms"] > 0, "the first draw reports context creation")
+    # command_ms is the command's own wall time: the context (the plan is made meanwhile),
+    # then the frame's stages after the plan, and writing the file.
+    check(first["command_ms"] >= first["total_ms"] - first["plan_ms"] + first["context_ms"],
+          f"command_ms {first['command_ms']:.1f} holds the context and the frame after its plan")
+    check(first["command_ms"] >= first["plan_ms"], "command_ms holds the plan")
     check(len(entries()) == 1, f"the first process stored one entry, got {entries()}")
     check(os.path.isdir(os.path.join(CACHE, "mesa", "mesa_shader_cache")),
           "Mesa's shader cache lives under TPPS_CACHE_DIR/mesa")
