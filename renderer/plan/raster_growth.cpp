@@ -7,6 +7,8 @@
 
 #include "renderer/core/error.h"
 #include "renderer/geometry/face_curvature.h"
+#include "renderer/scene/methods.h"
+#include "renderer/scene/scene_json.h"
 
 namespace tpps {
 
@@ -48,6 +50,35 @@ std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n) {
     }
   }
   return out;
+}
+
+double raster_band_pixels(const ResolvedScene& resolved, int n) {
+  const std::vector<float> grow = raster_growth_ndc(resolved, n);
+  const ResolvedCamera& cam = resolved.camera;
+  const double margin_x = 2.0 * kGrowMarginPixels / cam.width, margin_y = 2.0 * kGrowMarginPixels / cam.height;
+  double widest = 0.0;
+  for (std::size_t s = 0; s < resolved.solid_methods.size(); ++s) {
+    if (resolved.solid_methods[s] != Method::RasterNewton) continue;
+    for (std::size_t k = 12 * s; k < 12 * s + 12; k += 2) {
+      widest = std::max(widest, (grow[k] - margin_x) * 0.5 * cam.width);
+      widest = std::max(widest, (grow[k + 1] - margin_y) * 0.5 * cam.height);
+    }
+  }
+  return widest;
+}
+
+int raster_newton_grid(const ResolvedScene& resolved, int asked) {
+  if (asked > 0) return asked;
+  int grid = kRasterGrids[0];
+  for (int n : kRasterGrids) {
+    MethodOptions options;
+    options.tessellation = n;
+    if (rasterized_triangles(Method::RasterNewton, options, resolved.scene.solids.size()) > kMaxTessellationTriangles)
+      break;  // (not at 64 solids of N = 16: 1.4 M triangles)
+    grid = n;
+    if (raster_band_pixels(resolved, n) <= kRasterBandPixels) break;
+  }
+  return grid;
 }
 
 }  // namespace tpps

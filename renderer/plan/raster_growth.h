@@ -24,4 +24,22 @@ inline constexpr double kGrowMarginPixels = 1.0;
 /// perspective eye (w_min ≤ 0: the projection is unbounded there); newton handles that.
 std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n);
 
+/// The widest projected chord error over the raster-newton solids' faces for an N x N grid,
+/// in pixels (raster_growth_ndc less its margin): how far past a chord triangle its growth reaches.
+double raster_band_pixels(const ResolvedScene& resolved, int n);
+
+/// Grids raster-newton picks from when the request names none (method_options.tessellation).
+inline constexpr int kRasterGrids[] = {8, 12, 16};
+/// Its band target: the first grid whose raster_band_pixels is at most this is drawn. Below
+/// ~4 px a finer grid gains nothing on llvmpipe (its extra rectangles' one-pixel margins add as
+/// many fragments as the narrower band saves: bench numbers in README, "Less fragment work").
+inline constexpr double kRasterBandPixels = 4.0;
+
+/// The grid raster-newton draws: `asked` when the request names one (> 0), else the coarsest
+/// of kRasterGrids whose band stays within kRasterBandPixels (the finest if none does). A finer
+/// grid costs vertex work (42 vertices per quad); a coarser one grows wider bands along the
+/// borders and folds, whose fragments each run a polish that mostly loses: at 1080p the
+/// sphere sector's band is 11 px at N = 8, 2.8 at N = 16.
+int raster_newton_grid(const ResolvedScene& resolved, int asked);
+
 }  // namespace tpps

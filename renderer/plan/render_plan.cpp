@@ -373,7 +373,8 @@ RenderPlan plan_program(const ResolvedScene& resolved, unsigned outputs, const g
   u.push_back(floats("u_light_dir", 3, vec3f(light)));
   add_method_uniforms(scene.method_options, u);
   if (plan.rasterized) {
-    const int n = tessellation_for(method, scene.method_options);
+    const int n = method == Method::RasterNewton ? raster_newton_grid(resolved, scene.method_options.tessellation)
+                                                 : tessellation_for(method, scene.method_options);
     u.push_back(ints("u_tessellation", 1, {n}));
     for (std::size_t s = 0; s < resolved.solid_methods.size(); ++s) {  // the faces with area (N² quads each), or a hull's 56 corner triples
       const bool hull = method == Method::RasterNewton && resolved.solid_methods[s] == Method::Planes;
