@@ -22,6 +22,7 @@
 #include "renderer/geometry/solid_facts.h"
 #include "renderer/image/image_encode.h"
 #include "renderer/gl/render_device.h"
+#include "renderer/plan/raster_growth.h"
 #include "renderer/plan/render_plan.h"
 #include "renderer/scene/scene_json.h"
 
@@ -36,7 +37,7 @@ struct Config {
   double delta = 1e-3;
   int max_iterations = 100;
   std::string sweep;   // which parameter this row sweeps ("" = defaults)
-  int tessellation = 32;  // tessellate, raster-newton: quads per face side
+  int tessellation = 32;  // tessellate, raster-newton: quads per face side (raster-newton 0: the plan picks it)
 };
 
 std::vector<Config> configs(bool faceted, bool quick) {
@@ -49,12 +50,12 @@ std::vector<Config> configs(bool faceted, bool quick) {
   // are exact at N = 1; curved ones converge as 1/N².
   c.push_back({"tessellate", "tessellate", 1e-3, 100, "", faceted ? 1 : 32});
   // Curved solids: the coarse tessellation grown by its chord error, each fragment polished by
-  // Newton (N = 8 by default).
-  if (!faceted) c.push_back({"raster-newton", "raster-newton", 1e-3, 100, "", 8});
+  // Newton (N picked per frame, 8, 12 or 16: renderer/plan/raster_growth.h).
+  if (!faceted) c.push_back({"raster-newton", "raster-newton", 1e-3, 100, "", 0});
   if (!quick) {
     if (!faceted) {
       for (int n : {4, 8, 16, 64, 128, 256, 512}) c.push_back({"tessellate", "tessellate", 1e-3, 100, "tessellation", n});
-      for (int n : {4, 16}) c.push_back({"raster-newton", "raster-newton", 1e-3, 100, "tessellation", n});
+      for (int n : {4, 8, 12, 16}) c.push_back({"raster-newton", "raster-newton", 1e-3, 100, "tessellation", n});
     }
     c.push_back({"newton-fd", "newton-fd", 1e-2, 100, "delta"});
     c.push_back({"newton-fd", "newton-fd", 1e-4, 100, "delta"});
@@ -92,7 +93,7 @@ json scene_with(json scene, const Config& c, int w, int h) {
   else scene["method"] = "newton";
   scene["method_options"] = {{"delta", c.delta}, {"max_iterations", c.max_iterations}};
   if (c.method == "tessellate") scene["method_options"] = {{"tessellation", c.tessellation}};
-  if (c.method == "raster-newton") scene["method_options"]["tessellation"] = c.tessellation;
+  if (c.method == "raster-newton" && c.tessellation > 0) scene["method_options"]["tessellation"] = c.tessellation;
   return scene;
 }
 
@@ -167,7 +168,10 @@ int main(int argc, char** argv) {
       }
       for (auto [w, h] : sizes) {
         tpps::Scene s = tpps::parse_scene(scene_with(base, c, w, h));
-        tpps::RenderPlan plan = tpps::plan_render(tpps::resolve_scene(s), tpps::kOutColor);
+        const tpps::ResolvedScene resolved = tpps::resolve_scene(s);
+        tpps::RenderPlan plan = tpps::plan_render(resolved, tpps::kOutColor);
+        // The grid drawn: the one asked for, or raster-newton's pick for this frame.
+        const int grid = c.method == "raster-newton" ? tpps::raster_newton_grid(resolved, c.tessellation) : c.tessellation;
         if (c.method == "null") plan = tpps::bench::null_plan(std::move(plan));
         tpps::DrawResult first = device.draw(plan);  // compiles (or hits the cache)
         std::vector<double> render, readback;
@@ -189,7 +193,7 @@ int main(int argc, char** argv) {
                     {"sweep", c.sweep},
                     {"delta", c.delta},
                     {"max_iterations", c.max_iterations},
-                    {"tessellation", plan.rasterized ? json(c.tessellation) : json(nullptr)},
+                    {"tessellation", plan.rasterized ? json(grid) : json(nullptr)},
                     {"compile_ms", first.stats.compile_ms},
                     {"render_ms", render_ms},
                     {"render_ms_min", *std::min_element(render.begin(), render.end())},
@@ -200,8 +204,9 @@ int main(int argc, char** argv) {
                     {"fragment_invocations", last.stats.fragment_invocations < 0 ? json(nullptr) : json(last.stats.fragment_invocations)},
                     {"renderer", device.renderer()},
                     {"accuracy", accuracy}};
+        const std::string sweep = c.method == "raster-newton" && c.sweep.empty() ? "(N=" + std::to_string(grid) + ")" : sweep_text(c);
         std::fprintf(stderr, "%-16s %4dx%-4d %-10s %-15s %9.1f ms  %7.2f Mrays/s  shaded %5s  t_err_max %s\n",
-                     name.c_str(), w, h, c.label.c_str(), sweep_text(c).c_str(),
+                     name.c_str(), w, h, c.label.c_str(), sweep.c_str(),
                      render_ms, row["mrays_per_s"].get<double>(), shaded_text(row["shaded_fraction"]).c_str(),
                      accuracy.is_null() ? "-" : accuracy["depth"]["t"]["max"].dump().c_str());
         rows.push_back(row);

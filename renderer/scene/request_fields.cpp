@@ -115,7 +115,7 @@ const ObjectSpec& method_options() {
     s.fields = {number("delta", 1e-12, 0.5, "finite-difference step (newton-fd)"),
                 integer("max_iterations", 1, kMaxIterations, "Newton iterations"),
                 integer("steps", 2, 4096, "march steps"),
-                integer("tessellation", 1, kMaxTessellation, "quads per face side (tessellate: default 32; raster-newton: default 8)"),
+                integer("tessellation", 1, kMaxTessellation, "quads per face side (tessellate: default 32; raster-newton: picked per frame from 8, 12, 16)"),
                 text("precision", {"float", "double"}, "shader arithmetic")};
     return s;
   }();
