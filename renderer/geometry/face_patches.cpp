@@ -110,6 +110,11 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
         s[c] = add(s[c], mul(coeff[w][c], regs[static_cast<std::size_t>(slots[kSlots * w + k])]));
     return s;
   };
+  // The border certificate below needs n and M_in continuously differentiable across the
+  // border: a weight with a kink (abs, min, max, sign) has first derivatives that jump where
+  // the symbolic second derivatives do not say.
+  bool smooth = true;
+  for (const expr::NodePtr& f : solid.weights) smooth = smooth && !expr::has_kinks(*f);
   auto out = std::make_shared<FacePatches>();
   std::vector<Interval> regs;
   for (int face = 0; face < 6; ++face) {
@@ -141,7 +146,7 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
         e.side = side_sign(n, in);
         // A patch along the face's border where n or M_in vanishes (an axis, a pole, a
         // face's apex): the sign of each, off the border, is that of its derivative across it.
-        for (int border = 0; border < 4 && e.side == 0; ++border) {
+        for (int border = 0; border < 4 && e.side == 0 && smooth; ++border) {
           const int across = border < 2 ? ax : ay;  // the parameter the border fixes
           const int index = border < 2 ? i : j;
           const bool high = border & 1;  // the border at 1 (the first patch's at 0)
@@ -158,9 +163,12 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
               for (Interval& x : v) x = expr::negate(x);
             return v;
           };
-          const Vec a_t = sum(arm, 4 + pair_index(ax, across), regs), b_t = sum(arm, 4 + pair_index(ay, across), regs);
+          // The points themselves, not their arms about the centroid: the arms' second
+          // derivatives equal these only where the weights sum to 1 exactly, which a sign proof
+          // should not assume.
+          const Vec a_t = sum(point, 4 + pair_index(ax, across), regs), b_t = sum(point, 4 + pair_index(ay, across), regs);
           const Vec n_t = inward(add(cross(a_t, b), cross(a, b_t)));  // ∂n across, into the patch
-          Vec in_t = sum(arm, 4 + pair_index(fixed, across), regs);
+          Vec in_t = sum(point, 4 + pair_index(fixed, across), regs);
           if (face & 1)
             for (Interval& x : in_t) x = expr::negate(x);
           in_t = inward(in_t);

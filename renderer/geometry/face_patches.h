@@ -27,10 +27,15 @@ struct PatchEnclosure {
   /// unbounded (a pole, sqrt at 0).
   glm::dvec3 bend{0.0};
   glm::dvec3 point_mid{0.0}, point_rad{0.0};    // M = Σ P_i f_i (radius infinite where side is 0 for want of an enclosure)
-  glm::dvec3 normal_mid{0.0}, normal_rad{0.0};  // n = M_x × M_y (the same)
+  /// n = M_x × M_y (the same); on a patch along a border where n vanishes (an axis, a pole), its
+  /// derivative across the border into the patch instead, which has n's direction off the
+  /// border (the signs of side and along are all that is read of it).
+  glm::dvec3 normal_mid{0.0}, normal_rad{0.0};
   /// The sign of n · M_in (M_in: ∂M along the face's fixed parameter, signed into the solid)
   /// on all of the patch, by more than 1e-6 of the bound on |n|·|M_in|; 0 where not proved (a
-  /// collapse) or where an enclosure is not finite or an operation undefined on the patch.
+  /// collapse) or where an enclosure is not finite or an operation undefined on the patch. Next
+  /// to a border where n or M_in vanishes (weights without kinks), on the patch off the border,
+  /// decided by their derivatives across it (face_patches.cpp, vanishes).
   int side = 0;
 };
 

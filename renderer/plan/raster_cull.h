@@ -26,11 +26,12 @@ inline constexpr int kCullCells = 8;
 ///   along = (M_x × M_y) · (M − eye)  (orthographic: · forward; by more than 1e-4 of that
 ///           bound, far beyond the float32 rounding of the pixel rays)
 /// keep one sign each: a ray crossing there enters where the signs agree and leaves where they
-/// differ (solve_face.glsl, crossing_direction). The entry pass's cells are marked only where
+/// differ (solve_face.glsl, crossing_direction). Off a border where M_x × M_y or M_in vanishes
+/// (an axis, a pole), their derivatives across it stand in for them (PatchEnclosure::side). The entry pass's cells are marked only where
 /// the solid's bounds lie beyond the eye's plane, the exit pass's only where they lie nearer
 /// than the far end of the pixel rays (auto's raster_newton_fits; an explicit request may break
 /// either). Nothing is marked for a solid drawn as its hull, and none where an enclosure is not
-/// finite or holds 0 (a collapsed face, a silhouette).
+/// finite or holds 0 (a collapsed face, a silhouette, the centre where both vanish).
 std::vector<int> raster_cull_masks(const ResolvedScene& resolved, const gl::StopToken& stop = {});
 
 }  // namespace tpps

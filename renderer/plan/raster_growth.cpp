@@ -45,8 +45,8 @@ std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n) {
     }
     for (int face = 0; face < 6; ++face) {
       const double e = chord_error((*f.face_curvature)[face], n);
-      out.push_back(static_cast<float>(std::min(4.0, e * per_x + margin_x)));
-      out.push_back(static_cast<float>(std::min(4.0, e * per_y + margin_y)));
+      out.push_back(static_cast<float>(std::min(kGrowCapNdc, e * per_x + margin_x)));
+      out.push_back(static_cast<float>(std::min(kGrowCapNdc, e * per_y + margin_y)));
     }
   }
   return out;
@@ -59,7 +59,11 @@ double raster_band_pixels(const ResolvedScene& resolved, int n) {
   double widest = 0.0;
   for (std::size_t s = 0; s < resolved.solid_methods.size(); ++s) {
     if (resolved.solid_methods[s] != Method::RasterNewton) continue;
-    for (std::size_t k = 12 * s; k < 12 * s + 12; k += 2) {
+    for (int face = 0; face < 6; ++face) {
+      if (resolved.facts[s].faces.face_degenerate[face]) continue;  // not drawn
+      const std::size_t k = 12 * s + 2 * static_cast<std::size_t>(face);
+      // A growth at the cap (an unbounded bend, or one beyond the screen): no grid narrows it.
+      if (!(grow[k] < kGrowCapNdc) || !(grow[k + 1] < kGrowCapNdc)) return INFINITY;
       widest = std::max(widest, (grow[k] - margin_x) * 0.5 * cam.width);
       widest = std::max(widest, (grow[k + 1] - margin_y) * 0.5 * cam.height);
     }
@@ -70,6 +74,7 @@ double raster_band_pixels(const ResolvedScene& resolved, int n) {
 int raster_newton_grid(const ResolvedScene& resolved, int asked) {
   if (asked > 0) return asked;
   int grid = kRasterGrids[0];
+  if (!std::isfinite(raster_band_pixels(resolved, grid))) return grid;  // capped: a finer grid is only dearer
   for (int n : kRasterGrids) {
     MethodOptions options;
     options.tessellation = n;

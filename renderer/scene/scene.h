@@ -63,7 +63,9 @@ struct MethodOptions {
 };
 
 /// N of a rasterized method's grid: method_options.tessellation when given, else the
-/// method's default (tessellate 32, raster-newton 8; methods.cpp).
+/// method's default (tessellate 32, raster-newton 8; methods.cpp). raster-newton's plan picks
+/// its own when none is given (raster_newton_grid, renderer/plan/raster_growth.h); 8 is the
+/// least it picks, which the triangle limit of a request is checked with.
 int tessellation_for(Method method, const MethodOptions& options);
 /// Triangles a rasterized method draws for `solids` solids: 2·vertices_per_quad·N² each (6
 /// faces of N² quads; raster-newton's quads carry their growth rectangles), for the limit

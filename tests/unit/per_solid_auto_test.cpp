@@ -88,7 +88,9 @@ TEST(PerSolidAuto, RasterNewtonForTheCurvedOneAndTheFacetedOneAsItsHull) {
   EXPECT_EQ(hulls.frame_origin, plan.frame_origin);  // one frame: the pixel rays rounded alike
   EXPECT_EQ(hulls.frame_scale, plan.frame_scale);
   // raster-newton asked for: every solid polished, no hull, no planes.
-  const RenderPlan asked = plan_render(resolve_scene(parse_scene(scene("raster-newton"))), kOutColor8);
+  json asked_request = scene("raster-newton");
+  asked_request["method_options"] = {{"tessellation", 8}};  // the grid the ranges below are counted in
+  const RenderPlan asked = plan_render(resolve_scene(parse_scene(asked_request)), kOutColor8);
   EXPECT_EQ(asked.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
   // Both as face grids: whole faces of 42 N² vertices each (the collapsed ones skipped), no hull.
   const int per_face = 42 * 8 * 8;

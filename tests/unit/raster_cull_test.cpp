@@ -26,8 +26,10 @@ nlohmann::json example(const std::string& name) {
 }
 
 // How the ray from `cam`'s eye (or along its forward) crosses `face` of `solid` at (x, y), in
-// double: +1 enters, -1 leaves, 0 undecided (a collapsed parametrization or a tangent ray).
-int crossing_at(const Solid& solid, int face, double x, double y, const ResolvedCamera& cam) {
+// double: +1 enters, -1 leaves, 0 undecided (a collapsed parametrization or a tangent ray);
+// `side_undecided`, when given, tells a collapse (n · M_in ≈ 0) from a tangent ray.
+int crossing_at(const Solid& solid, int face, double x, double y, const ResolvedCamera& cam,
+                bool* side_undecided = nullptr) {
   const int fixed = face / 2, ax = face < 2 ? 1 : 0, ay = face < 4 ? 2 : 1;
   double uvw[3];
   uvw[fixed] = face & 1;
@@ -43,7 +45,9 @@ int crossing_at(const Solid& solid, int face, double x, double y, const Resolved
   const glm::dvec3 in = (face & 1) ? -d[fixed] : d[fixed];
   const glm::dvec3 view = cam.projection == Projection::Orthographic ? cam.forward : m - cam.eye;
   const double side = glm::dot(n, in), along = glm::dot(n, view);
-  if (std::abs(side) <= 1e-12 * glm::length(n) * glm::length(in)) return 0;
+  const bool collapse = std::abs(side) <= 1e-12 * glm::length(n) * glm::length(in);
+  if (side_undecided) *side_undecided = collapse;
+  if (collapse) return 0;
   if (std::abs(along) <= 1e-12 * glm::length(n) * glm::length(view)) return 0;
   return (side > 0) == (along > 0) ? 1 : -1;
 }
@@ -60,13 +64,14 @@ struct Tally {
   int on_collapse = 0;     // samples on the face's border where its crossing is undecided (an axis, a pole)
 };
 
-// The crossing at (x, y) of a face, or where it is undecided on the face's border (n or M_in
-// vanishes there: an axis, a pole), the crossing 1e-9 into the face from it, which the masks
-// stand for there; `on_collapse` tells which.
+// The crossing at (x, y) of a face, or where n · M_in is undecided on the face's border (n or
+// M_in vanishes there: an axis, a pole), the crossing 1e-9 into the face from it, which the
+// masks stand for there; `on_collapse` tells which. A tangent ray stays undecided.
 int crossing_or_limit(const Solid& solid, int face, double x, double y, const ResolvedCamera& cam, bool& on_collapse) {
-  const int c = crossing_at(solid, face, x, y, cam);
+  bool side_undecided = false;
+  const int c = crossing_at(solid, face, x, y, cam, &side_undecided);
   const bool border = x == 0.0 || x == 1.0 || y == 0.0 || y == 1.0;
-  on_collapse = c == 0 && border;
+  on_collapse = c == 0 && side_undecided && border;
   if (!on_collapse) return c;
   const double in = 1e-9;
   return crossing_at(solid, face, x == 0.0 ? in : x == 1.0 ? 1.0 - in : x, y == 0.0 ? in : y == 1.0 ? 1.0 - in : y, cam);
@@ -146,6 +151,30 @@ TEST(RasterCull, CellsAlongAnAxisOrAPoleAreProvedOffIt) {
   EXPECT_EQ(marked_cells(m, 5, 0), 64);
   for (int face : {0, 1}) EXPECT_EQ(marked_cells(m, face, 0), 63) << "sphere face " << face;
   EXPECT_EQ(check(sphere, m, sphere.camera).violations, 0);
+  // The same solids with v running the other way (v -> 1 - v): the axis and the centre lie on
+  // the borders at 1, where the derivative into the patch is -d/dv.
+  for (const char* name : {"cylinder-sector", "sphere-sector"}) {
+    SCOPED_TRACE(std::string(name) + ", v reversed");
+    nlohmann::json j = example(name);
+    for (auto& [point, weight] : j["solids"][0]["weights"].items()) {
+      std::string w = weight.get<std::string>();
+      for (std::size_t at = w.find('v'); at != std::string::npos; at = w.find('v', at + 5)) w.replace(at, 1, "(1-v)");
+      weight = w;
+    }
+    const ResolvedScene r = resolve_scene(parse_scene(j));
+    const std::vector<int> reversed = raster_cull_masks(r);
+    const std::vector<int>& plain_masks = std::string(name) == "cylinder-sector" ? c : m;
+    int marked_plain = 0, marked_reversed = 0;
+    for (int face = 0; face < 6; ++face)
+      for (int pass = 0; pass < 2; ++pass) {
+        marked_plain += marked_cells(plain_masks, face, pass);
+        marked_reversed += marked_cells(reversed, face, pass);
+      }
+    EXPECT_EQ(marked_reversed, marked_plain);  // the same cells, mirrored in v
+    const Tally t = check(r, reversed, r.camera);
+    EXPECT_EQ(t.violations, 0);
+    EXPECT_GT(t.on_collapse, 0);
+  }
 }
 
 TEST(RasterCull, TheCheckFindsMasksProvedForTheOppositeEye) {

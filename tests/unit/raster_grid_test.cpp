@@ -2,6 +2,7 @@
 // raster_newton_grid): the coarsest of 8, 12, 16 whose chord error projects to at most 4 px,
 // so a large image of a strongly bent solid gets a finer grid and a small one keeps N = 8; a
 // request's own N wins; the plan draws the grid picked.
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -40,6 +41,20 @@ TEST(RasterGrid, FinerWhereTheBandIsWide) {
   for (const char* name : {"cylinder-sector", "sphere-sector", "twisted-prism", "annulus-sector"})
     EXPECT_EQ(raster_newton_grid(resolved(name, 320, 240), 0), 8) << name;
   EXPECT_EQ(raster_newton_grid(resolved("sphere-sector", 1920, 1080, 8), 8), 8);  // asked
+}
+
+TEST(RasterGrid, ACappedBandKeepsTheCoarsestGrid) {
+  // sqrt(v) bends without bound at v = 0: the chord bound is infinite, the growth at its cap
+  // (the whole screen), and no finer grid narrows it; it would only cost 4x the quads.
+  std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/cylinder-sector.json");
+  nlohmann::json s = nlohmann::json::parse(in);
+  s["solids"][0]["weights"] = {{"X", "sqrt(v)*cos(u*pi/2)"}, {"Y", "sqrt(v)*sin(u*pi/2)"}, {"Z", "w"}};
+  s["image"]["width"] = 1920;
+  s["image"]["height"] = 1080;
+  s["method"] = "raster-newton";
+  const ResolvedScene r = resolve_scene(parse_scene(s));
+  EXPECT_FALSE(std::isfinite(raster_band_pixels(r, 16)));
+  EXPECT_EQ(raster_newton_grid(r, 0), 8);
 }
 
 TEST(RasterGrid, ThePlanDrawsTheGridItPicks) {

@@ -292,7 +292,7 @@ TEST(RasterNewton, CollapsedFacesAreNotDrawn) {
   const std::map<std::string, std::vector<int>> collapsed = {{"cylinder-sector", {2}}, {"sphere-sector", {2, 4}}};
   for (const auto& [name, faces] : collapsed) {
     SCOPED_TRACE(name);
-    const ResolvedScene resolved = resolve_scene(raster_scene(name, 160, 120));
+    const ResolvedScene resolved = resolve_scene(raster_scene(name, 160, 120, 8));
     RenderPlan plan = plan_render(resolved, kOutDepth | kOutNormal | kOutEntry | kOutExit);
     ASSERT_EQ(plan.solid_draws.size(), 1u);
     const int per_face = 42 * 8 * 8;
