@@ -1,9 +1,11 @@
 // `tpps render SCENE.json|- -o OUT.png|OUT.exr|-`: one scene to one image file, or to stdout.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <future>
 #include <iostream>
+#include <optional>
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
@@ -72,9 +74,19 @@ int run_render(const RenderArgs& a) {
   // The plan is made on a thread of its own while the GL context comes up (the device's
   // constructor waits for its render thread): the two do not depend on each other, and in a
   // fresh process each takes tens of milliseconds (a curved solid's enclosures, loading Mesa).
-  std::future<PreparedFrame> prepared = std::async(std::launch::async, [&scene] { return prepare_render(scene); });
-  RenderDevice device(backend_options(a.backend));
-  RenderOutput out = render_prepared(device, prepared.get(), scene.image);
+  // When no context comes up the plan is abandoned (it polls `abandon`), not waited for.
+  std::atomic<bool> abandon{false};
+  const gl::StopToken plan_stop{&abandon, std::nullopt};
+  std::future<PreparedFrame> prepared =
+      std::async(std::launch::async, [&scene, plan_stop] { return prepare_render(scene, plan_stop); });
+  std::optional<RenderDevice> device;
+  try {
+    device.emplace(backend_options(a.backend));
+  } catch (...) {
+    abandon = true;
+    throw;
+  }
+  RenderOutput out = render_prepared(*device, prepared.get(), scene.image);
   if (a.output == "-") {
     write_stdout(out.bytes);
   } else {
