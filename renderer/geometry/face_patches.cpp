@@ -19,6 +19,7 @@ Interval add(Interval a, Interval b) { return expr::apply_interval(Op::Add, a, b
 Interval sub(Interval a, Interval b) { return expr::apply_interval(Op::Sub, a, b); }
 Interval mul(Interval a, Interval b) { return expr::apply_interval(Op::Mul, a, b); }
 Vec add(const Vec& a, const Vec& b) { return {add(a[0], b[0]), add(a[1], b[1]), add(a[2], b[2])}; }
+Vec negated(const Vec& v) { return {expr::negate(v[0]), expr::negate(v[1]), expr::negate(v[2])}; }
 Interval dot(const Vec& a, const Vec& b) { return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2])); }
 Vec cross(const Vec& a, const Vec& b) {
   return {sub(mul(a[1], b[2]), mul(a[2], b[1])), sub(mul(a[2], b[0]), mul(a[0], b[2])),
@@ -135,9 +136,9 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
                               length_bound(sum(arm, yy, regs)));
         for (int c = 0; c < 3; ++c) e.bend[c] = std::isfinite(bend[c]) ? bend[c] : INFINITY;
         const Vec m = sum(point, 0, regs), a = sum(point, 1 + ax, regs), b = sum(point, 1 + ay, regs);
-        Vec in = sum(point, 1 + fixed, regs);
-        if (face & 1)
-          for (Interval& x : in) x = expr::negate(x);
+        // Signed into the solid: the face at 1 has the solid toward lower values.
+        auto into_solid = [&](const Vec& v) { return face & 1 ? negated(v) : v; };
+        const Vec in = into_solid(sum(point, 1 + fixed, regs));
         Vec n = cross(a, b);
         if (!defined || !finite(m) || !finite(n) || !finite(in)) {  // side 0: nothing proved
           e.point_rad = e.normal_rad = glm::dvec3(INFINITY);
@@ -155,23 +156,16 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
           edge[across] = Interval::point(high ? 1.0 : 0.0);
           std::vector<Interval> edge_regs;
           if (!tape.eval_box(edge, edge_regs)) continue;
-          Vec in_edge = sum(point, 1 + fixed, edge_regs);
+          const Vec in_edge = sum(point, 1 + fixed, edge_regs);
           const Vec n_edge = cross(sum(point, 1 + ax, edge_regs), sum(point, 1 + ay, edge_regs));
           // Toward the patch from the border: +d/d(across) at 0, -d/d(across) at 1.
-          auto inward = [&](Vec v) {
-            if (high)
-              for (Interval& x : v) x = expr::negate(x);
-            return v;
-          };
+          auto inward = [&](const Vec& v) { return high ? negated(v) : v; };
           // The points themselves, not their arms about the centroid: the arms' second
           // derivatives equal these only where the weights sum to 1 exactly, which a sign proof
           // should not assume.
           const Vec a_t = sum(point, 4 + pair_index(ax, across), regs), b_t = sum(point, 4 + pair_index(ay, across), regs);
           const Vec n_t = inward(add(cross(a_t, b), cross(a, b_t)));  // ∂n across, into the patch
-          Vec in_t = sum(point, 4 + pair_index(fixed, across), regs);
-          if (face & 1)
-            for (Interval& x : in_t) x = expr::negate(x);
-          in_t = inward(in_t);
+          const Vec in_t = inward(into_solid(sum(point, 4 + pair_index(fixed, across), regs)));
           Vec n_sign = n, in_sign = in;
           if (vanishes(n_edge, n_t)) n_sign = n_t;
           if (vanishes(in_edge, in_t)) in_sign = in_t;

@@ -1,7 +1,7 @@
 // The Driver's drawing passes: a ray method's tiles over its footprint (draw_tiles,
 // set_footprint), a rasterized method's two depth passes, one solid per draw
 // (draw_rasterized), and the clear to the miss values both start from. The rest of the Driver
-// (programs, targets, read-back) is in driver.cpp.
+// (targets, uniforms, read-back) is in driver.cpp, its programs in driver_programs.cpp.
 #include <algorithm>
 #include <array>
 #include <chrono>

@@ -2,7 +2,7 @@
 // The persistent program cache: linked GL programs kept on disk between processes, so a
 // second `tpps render` of the same scene shape (a new server replica, a batch shard) does not
 // pay the compile again. One file per program, named by a key over the program's sources and
-// the GL driver that built it. No GL here: the driver (driver.cpp) turns entries into
+// the GL driver that built it. No GL here: the driver (driver_programs.cpp) turns entries into
 // programs; this file only reads, writes, checks and evicts files.
 //
 // Why our own cache on top of Mesa's: Mesa 22.3's shader cache (on by default) already skips

@@ -74,14 +74,15 @@ double raster_band_pixels(const ResolvedScene& resolved, int n) {
 int raster_newton_grid(const ResolvedScene& resolved, int asked) {
   if (asked > 0) return asked;
   int grid = kRasterGrids[0];
-  if (!std::isfinite(raster_band_pixels(resolved, grid))) return grid;  // capped: a finer grid is only dearer
   for (int n : kRasterGrids) {
     MethodOptions options;
     options.tessellation = n;
     if (rasterized_triangles(Method::RasterNewton, options, resolved.scene.solids.size()) > kMaxTessellationTriangles)
       break;  // (not at 64 solids of N = 16: 1.4 M triangles)
+    const double band = raster_band_pixels(resolved, n);
+    if (!std::isfinite(band)) break;  // capped (then at the coarsest grid too): a finer one is only dearer
     grid = n;
-    if (raster_band_pixels(resolved, n) <= kRasterBandPixels) break;
+    if (band <= kRasterBandPixels) break;
   }
   return grid;
 }
