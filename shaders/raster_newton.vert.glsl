@@ -101,8 +101,31 @@ ivec3 corner_triple(int index) {
 //     inside the angle at i between j and k and beyond the edge j-k: the fan of the facet
 //     polygon from i, so each facet is covered once (the first of coincident corners stands
 //     for them all; a corner inside the polygon adds triangles, never removes one);
-// grown on every edge by u_grow (one pixel: the facets are exact). The fragment stage clips
-// the pixel's ray against the planes (planes_intersect).
+// grown by u_grow (kHullGrowPixels, renderer/plan/raster_growth.h: the facets are exact, so
+// only rounding) on the edges of the hull's outline on screen (inside_outline). The fragment
+// stage clips the pixel's ray against the planes (planes_intersect).
+// The hull edge A-B projects inside the hull's outline on screen: corners of the hull lie
+// clearly (1e-3 of its size) on both sides of the plane through the edge and the eye (along
+// the view direction when orthographic), which projects to the edge's line. Such an edge lies
+// between two facets that face the eye, whose triangles share its corners (the same positions)
+// and so, by the rasterizer's fill rule, every pixel centre near it: its triangle needs no
+// growth there. The outline's edges grow, where a pixel centre just outside the projected
+// facet may still see a ray that meets the hull. An edge seen end-on (no plane) grows.
+bool inside_outline(vec3 A, vec3 B, vec3 c[8], float size) {
+  vec3 side = cross(B - A, ORTHOGRAPHIC ? u_forward : A - u_eye);
+  float len = length(side);
+  if (!(len > 0.0)) return false;
+  side /= len;
+  float tol = 1e-3 * size;
+  bool below = false, above = false;
+  for (int m = 0; m < 8; ++m) {
+    float s = dot(c[m] - A, side);
+    below = below || s < -tol;
+    above = above || s > tol;
+  }
+  return below && above;
+}
+
 void hull_vertex(int solid, int index) {
   gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // dropped: no facet of the fan, or facing away
   v_solid = solid;
@@ -157,6 +180,7 @@ void hull_vertex(int solid, int index) {
     return;
   }
   int edge = (r - 3) / 6;
+  if (inside_outline(X[edge], X[(edge + 1) % 3], c, size)) return;  // no growth there
   vec2 sa = ndc_of(clip_of(X[edge])), sb = ndc_of(clip_of(X[(edge + 1) % 3]));
   gl_Position = vec4(grown_corner(sa, sb, u_grow[solid * 6], RECT_CORNERS[(r - 3) % 6]), 0.0, 1.0);
 }

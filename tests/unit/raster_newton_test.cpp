@@ -376,6 +376,27 @@ TEST(RasterNewton, AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes) {
     }
 }
 
+TEST(RasterNewton, AHullDrawsLittleMoreThanItsPixels) {
+  // A hull's facets are exact: only the edges of its outline on screen grow, and by
+  // kHullGrowPixels, not the pixel a chord triangle needs. Its fragments are then about its
+  // pixels (those seen, those hidden behind another hull, and the blocks the driver shades
+  // along an outline): 1.22 per pixel seen here, where growing every edge by a pixel drew 1.64.
+  // The pixels themselves: AutoDrawsFacetedSolidsAsHullsBesideCurvedOnes.
+  nlohmann::json sj = example("curved-and-faceted");
+  sj["image"]["width"] = 1280;  // at 320x240 those blocks alone make 1.9 per pixel
+  sj["image"]["height"] = 960;
+  RenderPlan plan = plan_render(resolve_scene(parse_scene(sj)), kOutDepth);
+  ASSERT_EQ(plan.more_programs.size(), 1u);
+  for (std::vector<VertexRange>& draws : plan.solid_draws) draws.clear();  // the hulls alone
+  const DrawResult drawn = device().draw(plan);
+  if (drawn.stats.fragment_invocations < 0) GTEST_SKIP() << "the driver counts no fragment invocations";
+  long long seen = 0;
+  for (std::size_t i = 3; i < drawn.frame.depth.size(); i += 4) seen += drawn.frame.depth[i] >= 0;
+  std::printf("hulls: %lld fragment invocations for %lld pixels\n", drawn.stats.fragment_invocations, seen);
+  EXPECT_GT(seen, 50000);
+  EXPECT_LT(double(drawn.stats.fragment_invocations), 1.4 * double(seen));
+}
+
 TEST(RasterNewton, OnlyTracesCarryTheExitPass) {
   // The exit pass's searches (the mirrored seed, deflation, exit_beyond with solve_inside.glsl's
   // inside tests) are in the program only where the draw has an exit pass: an image (PNG, EXR)
