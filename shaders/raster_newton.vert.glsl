@@ -80,109 +80,61 @@ vec2 grown_corner(vec2 sa, vec2 sb, vec2 g, int corner) {
 }
 
 #ifdef RASTER_HULLS
-// The `index`-th triple i < j < k of the corners 0..7.
-ivec3 corner_triple(int index) {
-  int c = 0;
-  for (int i = 0; i < 8; ++i)
-    for (int j = i + 1; j < 8; ++j)
-      for (int k = j + 1; k < 8; ++k)
-        if (c++ == index) return ivec3(i, j, k);
-  return ivec3(0, 1, 2);
-}
-
-// A solid traced by the closed form (planes) is certified convex faceted: its face planes
-// bound exactly the convex hull of its 8 corner images (renderer/geometry/face_planes.cpp), so
-// a pixel's ray meets it iff it meets a facet of that hull that faces the eye. Such a solid is
-// drawn in the entry pass only (its fragments write the exit too). Vertex `index` (21 per
-// triple, as for a chord triangle) draws the triangle of corner triple (i, j, k) when
-//   - all corners lie on one side of its plane (a hull facet) and it faces the eye (or is
-//     edge-on), within tolerances that only ever add triangles;
-//   - i is the first corner in the facet's plane and no corner of that plane lies strictly
-//     inside the angle at i between j and k and beyond the edge j-k: the fan of the facet
-//     polygon from i, so each facet is covered once (the first of coincident corners stands
-//     for them all; a corner inside the polygon adds triangles, never removes one);
-// grown by u_grow (kHullGrowPixels, renderer/plan/raster_growth.h: the facets are exact, so
-// only rounding) on the edges of the hull's outline on screen (inside_outline). The fragment
-// stage clips the pixel's ray against the planes (planes_intersect).
-// The hull edge A-B projects inside the hull's outline on screen: corners of the hull lie
-// clearly (1e-3 of its size) on both sides of the plane through the edge and the eye (along
-// the view direction when orthographic), which projects to the edge's line. Such an edge lies
-// between two facets that face the eye, whose triangles share its corners (the same positions)
-// and so, by the rasterizer's fill rule, every pixel centre near it: its triangle needs no
-// growth there. The outline's edges grow, where a pixel centre just outside the projected
-// facet may still see a ray that meets the hull. An edge seen end-on (no plane) grows.
-bool inside_outline(vec3 A, vec3 B, vec3 c[8], float size) {
-  vec3 side = cross(B - A, ORTHOGRAPHIC ? u_forward : A - u_eye);
-  float len = length(side);
-  if (!(len > 0.0)) return false;
-  side /= len;
-  float tol = 1e-3 * size;
-  bool below = false, above = false;
-  for (int m = 0; m < 8; ++m) {
-    float s = dot(c[m] - A, side);
-    below = below || s < -tol;
-    above = above || s > tol;
+// The convex hull on screen of the 8 points p (gift wrapping, counter-clockwise from the
+// leftmost): the indices of its vertices in `outline`, their number returned. Coincident and
+// collinear points are passed over (1 where all coincide); at most 8 steps, so rounding can
+// make a vertex appear twice but never loops.
+int convex_outline(vec2 p[8], out int outline[8]) {
+  int start = 0;
+  for (int m = 1; m < 8; ++m)
+    if (p[m].x < p[start].x || (p[m].x == p[start].x && p[m].y < p[start].y)) start = m;
+  int count = 0;
+  int cur = start;
+  for (int step = 0; step < 8; ++step) {
+    outline[count++] = cur;
+    int next = cur;  // the point with every other on its left (the farthest of collinear ones)
+    for (int m = 0; m < 8; ++m) {
+      vec2 a = p[next] - p[cur], b = p[m] - p[cur];
+      float turn = cross2(a, b);
+      if (turn < 0.0 || (turn == 0.0 && dot(b, b) > dot(a, a))) next = m;
+    }
+    if (p[next] == p[cur] || p[next] == p[start]) break;  // all coincide, or closed
+    cur = next;
   }
-  return below && above;
+  return count;
 }
 
+// A solid traced by the closed form (planes) is certified convex faceted: the convex hull of
+// its 8 corner images (renderer/geometry/face_planes.cpp). Every corner lies in front of the
+// eye (auto draws hulls only then: raster_newton_fits), so the solid's image is exactly the
+// convex polygon of the corners' images, and a pixel's ray meets the solid iff its centre lies
+// in that polygon. Vertex `index` (kHullVertices = 18 + 48, render_plan.cpp) draws the polygon
+// as a fan from its first vertex (6 triangles, 3 vertices each), then one rectangle per edge
+// (8, 6 vertices each) that grows it by u_grow (the margin for rounding: the polygon is exact);
+// triangles past the polygon's vertex count get zero area. Drawn in the entry pass only: the
+// fragment stage clips the pixel's ray against the planes (planes_intersect), which gives the
+// entry and the exit of the whole solid.
 void hull_vertex(int solid, int index) {
-  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // dropped: no facet of the fan, or facing away
+  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // dropped: past the polygon's vertices
   v_solid = solid;
   v_face = 0;
   v_search_on_failure = 0;
   v_xy = vec2(0.0);
-  vec3 c[8];
-  for (int m = 0; m < 8; ++m) c[m] = solid_point(solid, vec3(m & 1, (m >> 1) & 1, (m >> 2) & 1));
-  float size = 0.0;
-  for (int m = 1; m < 8; ++m) size = max(size, length(c[m] - c[0]));
-  bool first_copy[8];  // the first of coincident corners
-  for (int m = 0; m < 8; ++m) {
-    first_copy[m] = true;
-    for (int e = 0; e < m; ++e) first_copy[m] = first_copy[m] && length(c[m] - c[e]) > 1e-6 * size;
-  }
-  int tri = index / 21;
-  int r = index - 21 * tri;
-  ivec3 t = corner_triple(tri);
-  if (!first_copy[t.x] || !first_copy[t.y] || !first_copy[t.z]) return;
-  vec3 A = c[t.x], B = c[t.y], C = c[t.z];
-  vec3 nrm = cross(B - A, C - A);
-  float area = length(nrm);
-  if (!(area > 1e-6 * size * size)) return;  // collinear: no facet
-  vec3 unit_n = nrm / area;
-  float tol = 1e-4 * size;
-  float lo = 0.0, hi = 0.0;
-  for (int m = 0; m < 8; ++m) {
-    float s = dot(c[m] - A, unit_n);
-    lo = min(lo, s);
-    hi = max(hi, s);
-  }
-  if (hi > tol && lo < -tol) return;  // corners on both sides: inside the hull
-  vec3 outward = hi <= tol ? nrm : -nrm;
-  vec3 view = ORTHOGRAPHIC ? u_forward : A - u_eye;
-  bool both = hi <= tol && lo >= -tol;  // all corners in one plane: either side
-  if (!both && dot(outward, view) > 1e-3 * area * length(view)) return;  // faces away
-  for (int m = 0; m < 8; ++m) {  // the fan from the facet's first corner
-    if (!first_copy[m] || m == t.x || m == t.y || m == t.z || abs(dot(c[m] - A, unit_n)) > tol) continue;
-    if (m < t.x) return;
-    // Strictly inside the angle at A and beyond the edge B-C (A's side is positive): a vertex of
-    // the facet polygon between B and C, so (A, B, C) is no triangle of the fan. A corner inside
-    // the polygon (not beyond B-C) excludes nothing.
-    vec3 x = c[m] - A;
-    float in_b = dot(cross(B - A, x), unit_n), in_c = dot(cross(x, C - A), unit_n);
-    float beyond = -dot(cross(C - B, c[m] - B), unit_n);
-    if (in_b > tol * size && in_c > tol * size && beyond > tol * size) return;
-  }
-  vec3 X[3] = vec3[](A, B, C);
-  v_world = A;
-  if (r < 3) {
-    gl_Position = clip_of(X[r]);
+  v_world = vec3(0.0);
+  vec2 p[8];
+  for (int m = 0; m < 8; ++m) p[m] = ndc_of(clip_of(solid_point(solid, vec3(m & 1, (m >> 1) & 1, (m >> 2) & 1))));
+  int outline[8];
+  int count = convex_outline(p, outline);
+  if (index < 18) {  // fan triangle i: vertices 0, i + 1, i + 2 of the polygon
+    int i = index / 3, k = index - 3 * i;
+    if (i + 2 >= count) return;
+    gl_Position = vec4(p[outline[k == 0 ? 0 : i + k]], 0.0, 1.0);
     return;
   }
-  int edge = (r - 3) / 6;
-  if (inside_outline(X[edge], X[(edge + 1) % 3], c, size)) return;  // no growth there
-  vec2 sa = ndc_of(clip_of(X[edge])), sb = ndc_of(clip_of(X[(edge + 1) % 3]));
-  gl_Position = vec4(grown_corner(sa, sb, u_grow[solid * 6], RECT_CORNERS[(r - 3) % 6]), 0.0, 1.0);
+  int edge = (index - 18) / 6;
+  if (edge >= count) return;
+  vec2 sa = p[outline[edge]], sb = p[outline[(edge + 1) % count]];
+  gl_Position = vec4(grown_corner(sa, sb, u_grow[solid * 6], RECT_CORNERS[(index - 18) % 6]), 0.0, 1.0);
 }
 #endif
 

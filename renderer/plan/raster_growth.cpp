@@ -19,9 +19,8 @@ std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n) {
   std::vector<float> out;
   for (std::size_t s = 0; s < resolved.facts.size(); ++s) {
     const SolidFacts& f = resolved.facts[s];
-    if (resolved.solid_methods[s] == Method::Planes) {  // drawn as its exact hull: rounding only
-      const float hull_x = float(2.0 * kHullGrowPixels / cam.width), hull_y = float(2.0 * kHullGrowPixels / cam.height);
-      for (int face = 0; face < 6; ++face) out.insert(out.end(), {hull_x, hull_y});
+    if (resolved.solid_methods[s] == Method::Planes) {  // drawn as its exact outline: the margin only
+      for (int face = 0; face < 6; ++face) out.insert(out.end(), {float(margin_x), float(margin_y)});
       continue;
     }
     if (!f.face_curvature) throw InternalError("resolve_scene bounded no face curvature for raster-newton");

@@ -11,12 +11,6 @@ namespace tpps {
 /// Pixels added to the projected chord error: the pixel centre rule of the rasterizer and
 /// float32 rounding of the vertex positions.
 inline constexpr double kGrowMarginPixels = 1.0;
-/// Pixels a hull's outline is grown by (auto's certified convex faceted solids beside curved
-/// ones, drawn as their exact facets): no chord error, only the rounding of the corners'
-/// float32 positions and of the rasterizer's sub-pixel snap (1/256 px on llvmpipe, a few
-/// thousandths of a pixel at 8192 px), far below it. A full pixel drew a strip of fragments
-/// along every outline edge that the facet's closed form then discards.
-inline constexpr double kHullGrowPixels = 0.125;
 /// The growth's cap in NDC (2 is the whole screen): beyond it a triangle covers everything.
 inline constexpr double kGrowCapNdc = 4.0;
 
@@ -27,7 +21,7 @@ inline constexpr double kGrowCapNdc = 4.0;
 ///   ε·√(1 + s_x²)/(w·e_x), with w ≥ w_min = min over B's corners of (c − eye)·F and |s_x| ≤ the
 ///   largest |s_x| of B's corners (s_x is linear-fractional: extreme at a vertex). Orthographic:
 ///   ε/e_x. Plus kGrowMarginPixels, capped at kGrowCapNdc (beyond the screen). The same for y.
-///   A solid traced by the closed form (auto's planes, drawn as its hull's facets): kHullGrowPixels.
+///   A solid traced by the closed form (auto's planes, drawn as the polygon of its corners' images): the margin only.
 /// Throws UserError (camera, not_renderable) when some solid's bounds reach the plane of a
 /// perspective eye (w_min ≤ 0: the projection is unbounded there); newton handles that.
 std::vector<float> raster_growth_ndc(const ResolvedScene& resolved, int n);

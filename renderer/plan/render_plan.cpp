@@ -19,9 +19,10 @@ namespace tpps {
 
 namespace {
 
-// raster-newton's draw of a solid traced by the closed form: 21 vertices (a triangle grown on
-// its 3 edges) for each of the 56 triples of its 8 corners (hull_vertex, raster_newton.vert.glsl).
-constexpr int kHullVertices = 21 * 56;
+// raster-newton's draw of a solid traced by the closed form, the convex polygon of its 8
+// corners' images (hull_vertex, raster_newton.vert.glsl): a fan of at most 6 triangles (3
+// vertices each), then a rectangle of 6 vertices growing each of its at most 8 edges.
+constexpr int kHullVertices = 6 * 3 + 8 * 6;
 
 UniformValue floats(std::string name, int components, std::vector<float> values) {
   UniformValue u;

@@ -82,9 +82,9 @@ TEST(PerSolidAuto, RasterNewtonForTheCurvedOneAndTheFacetedOneAsItsHull) {
   EXPECT_NE(hulls.fragment_source.find("planes_intersect"), std::string::npos);
   EXPECT_NE(hulls.fragment_source.find("#define RASTER_HULLS"), std::string::npos);
   EXPECT_NE(hulls.vertex_source.find("hull_vertex"), std::string::npos);
-  ASSERT_EQ(hulls.solid_draws[0].size(), 1u);  // the hull: every corner triple, grown
+  ASSERT_EQ(hulls.solid_draws[0].size(), 1u);  // the polygon of the corners' images, grown:
   EXPECT_EQ(hulls.solid_draws[0][0].first, 0);
-  EXPECT_EQ(hulls.solid_draws[0][0].count, 21 * 56);
+  EXPECT_EQ(hulls.solid_draws[0][0].count, 6 * 3 + 8 * 6);  // a fan of 6 triangles, 8 edges' rectangles
   EXPECT_EQ(hulls.frame_origin, plan.frame_origin);  // one frame: the pixel rays rounded alike
   EXPECT_EQ(hulls.frame_scale, plan.frame_scale);
   // raster-newton asked for: every solid polished, no hull, no planes.
