@@ -381,8 +381,9 @@ TEST(RasterNewton, AHullIsTheOutlineOfItsCornersOnScreen) {
   // missing. A frustum whose top is a tiny square (half side 7e-4 to 1e-3 of 1, about a pixel
   // or two on screen), seen from above: its top facet was dropped as too small by the earlier
   // draw of the hull's facet triangles (its area under 1e-6 of the hull's size squared), and
-  // its neighbours' edges grew by a pixel at most: 2 to 4 holes at 256x256 and 512x512, and 16
-  // when only the outline's edges grew. Here every pixel must match the reference.
+  // its neighbours' edges grew by a pixel at most: 4 holes at half side 1e-3 and 512x512, and
+  // 2 to 16 in each image when only the outline's edges grew. Every pixel must match the
+  // reference.
   for (double top : {7e-4, 1e-3})
     for (int size : {256, 512}) {
       SCOPED_TRACE("top half side " + std::to_string(top) + ", " + std::to_string(size) + " px");
