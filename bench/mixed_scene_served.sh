@@ -12,7 +12,9 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 tpps=${1:-$here/../build/tpps}
 repeats=${2:-15}
-command -v curl > /dev/null || { echo "bench/mixed_scene_served.sh: curl not found" >&2; exit 1; }
+for tool in curl python3; do
+  command -v "$tool" > /dev/null || { echo "bench/mixed_scene_served.sh: $tool not found" >&2; exit 1; }
+done
 export no_proxy='*' NO_PROXY='*'  # loopback only, never through a proxy
 
 work=$(mktemp -d)
@@ -47,9 +49,14 @@ for name, solids, method in (("alone", scene["solids"][:1], "auto"), ("mixed", s
 PY
 done
 
-post() {  # request file -> "render_ms total_ms" from the response headers
-  curl -sf -o /dev/null -D - -H 'Content-Type: application/json' --data-binary @"$1" "http://127.0.0.1:$port/v1/render" |
-    tr -d '\r' | awk -F': ' 'tolower($1) == "x-render-ms" {r = $2} tolower($1) == "x-total-ms" {t = $2} END {print r, t}'
+post() {  # request file -> "render_ms total_ms" from the response headers; fails loudly
+  local headers times
+  headers=$(curl -sS -f -o /dev/null -D - -H 'Content-Type: application/json' --data-binary @"$1" \
+    "http://127.0.0.1:$port/v1/render") || { echo "bench/mixed_scene_served.sh: POST $1 failed" >&2; return 1; }
+  times=$(tr -d '\r' <<< "$headers" |
+    awk -F': ' 'tolower($1) == "x-render-ms" {r = $2} tolower($1) == "x-total-ms" {t = $2} END {if (r != "" && t != "") print r, t}')
+  [ -n "$times" ] || { echo "bench/mixed_scene_served.sh: no X-Render-Ms / X-Total-Ms for $1" >&2; return 1; }
+  echo "$times"
 }
 median() { sort -g | awk '{v[NR]=$1} END {print v[int((NR+1)/2)]}'; }
 col() { tr ' ' '\n' <<< "$1" | grep . | awk -v k="$2" 'NR % 2 == k % 2' | median; }  # k = 1: render, 2: total
@@ -61,7 +68,10 @@ for size in "640 480" "1920 1080"; do
   declare -A runs=()
   for case in alone mixed newton; do post "$work/$case-$w.json" > /dev/null; done  # programs compiled or loaded
   for ((i = 0; i < repeats; ++i)); do
-    for case in alone mixed newton; do runs[$case]+="$(post "$work/$case-$w.json") "; done
+    for case in alone mixed newton; do
+      one=$(post "$work/$case-$w.json") || exit 1
+      runs[$case]+="$one "
+    done
   done
   ar=$(col "${runs[alone]}" 1) at=$(col "${runs[alone]}" 2)
   mr=$(col "${runs[mixed]}" 1) mt=$(col "${runs[mixed]}" 2)
