@@ -1,8 +1,13 @@
 #include "renderer/geometry/face_patches.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <limits>
 #include <string>
+#include <thread>
 
 #include "renderer/expr/interval.h"
 #include "renderer/expr/tape.h"
@@ -117,9 +122,8 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
   bool smooth = true;
   for (const expr::NodePtr& f : solid.weights) smooth = smooth && !expr::has_kinks(*f);
   auto out = std::make_shared<FacePatches>();
-  std::vector<Interval> regs;
-  for (int face = 0; face < 6; ++face) {
-    gl::throw_if_stopped(stop);
+  auto enclose_face = [&](int face) {
+    std::vector<Interval> regs;
     const int fixed = face / 2, ax = face < 2 ? 1 : 0, ay = face < 4 ? 2 : 1;
     const int xx = 4 + pair_index(ax, ax), xy = 4 + pair_index(ax, ay), yy = 4 + pair_index(ay, ay);
     std::vector<PatchEnclosure>& patches = out->faces[static_cast<std::size_t>(face)];
@@ -176,7 +180,37 @@ std::shared_ptr<const FacePatches> enclose(const Solid& solid, const gl::StopTok
         mid_rad(m, e.point_mid, e.point_rad);
         mid_rad(n, e.normal_mid, e.normal_rad);
       }
+  };
+  // The six faces are independent (the tape is only read, each face writes its own patches):
+  // they are enclosed on up to one thread per core, the first on this one. Serially a curved
+  // example's faces took 12-17 ms, which a server's first request of a solid waits for.
+  const int workers = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 6);
+  std::atomic<int> next_face{0};
+  auto work = [&] {
+    try {
+      for (int face; (face = next_face++) < 6;) {
+        gl::throw_if_stopped(stop);
+        enclose_face(face);
+      }
+    } catch (...) {
+      next_face = 6;  // the other threads stop after their current face
+      throw;
+    }
+  };
+  std::vector<std::future<void>> helpers;
+  for (int k = 1; k < workers; ++k) helpers.push_back(std::async(std::launch::async, work));
+  std::exception_ptr error;
+  try {
+    work();
+  } catch (...) {
+    error = std::current_exception();
   }
+  for (std::future<void>& helper : helpers) try {
+      helper.get();
+    } catch (...) {
+      if (!error) error = std::current_exception();
+    }
+  if (error) std::rethrow_exception(error);
   return out;
 }
 }  // namespace
