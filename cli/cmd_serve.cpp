@@ -58,17 +58,19 @@ int run_serve(ServeArgs& a) {
   const std::string url = "http://" + (a.options.host.find(':') != std::string::npos ? "[" + a.options.host + "]" : a.options.host) +
                           ":" + std::to_string(port) + "/";
   std::cout << "tpps serve: listening on " << url << std::endl;
+  // On stderr with the request lines, each message one whole line (HttpServer::log_message):
+  // written piece by piece, a request's JSON line could land inside it.
   if (http.wait_ready(std::chrono::seconds(30)))
-    std::cerr << "tpps serve: GL context ready (" << http.service().device()->backend() << ", "
-              << http.service().device()->renderer() << ")" << std::endl;
+    http.log_message("tpps serve: GL context ready (" + http.service().device()->backend() + ", " +
+                     http.service().device()->renderer() + ")");
   else
-    std::cerr << "tpps serve: error: no GL context: " << http.service().device_error()
-              << "; /healthz and renders answer 503" << std::endl;
+    http.log_message("tpps serve: error: no GL context: " + http.service().device_error() +
+                     "; /healthz and renders answer 503");
   const int signal_number = wait_for_stop_signal();
-  std::cerr << "tpps serve: " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
-            << ": no longer accepting; finishing queued jobs" << std::endl;
+  http.log_message(std::string("tpps serve: ") + (signal_number == SIGINT ? "SIGINT" : "SIGTERM") +
+                   ": no longer accepting; finishing queued jobs");
   http.stop();
-  std::cerr << "tpps serve: stopped" << std::endl;
+  http.log_message("tpps serve: stopped");
   return kExitOk;
 }
 }  // namespace

@@ -259,8 +259,8 @@ void HttpServer::log_violation(const Violation& v, const std::string& remote) {
   if (!service_->options.log) return;
   nlohmann::json line = {{"ts", utc_now()}, {"route", "other"}, {"status", v.status}, {"error", v.code},
                          {"message", v.message}, {"remote", remote}, {"request_id", id}};
-  std::lock_guard lock(log_mutex);
-  *service_->options.log << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
+  std::lock_guard lock(log_mutex);  // and the line in one write, as log_message
+  *service_->options.log << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n" << std::flush;
 }
 
 void HttpServer::log_request(const httplib::Request& req, const httplib::Response& res) {
@@ -283,8 +283,14 @@ void HttpServer::log_request(const httplib::Request& req, const httplib::Respons
   if (res.has_header("X-Render-Ms")) line["render_ms"] = std::stod(res.get_header_value("X-Render-Ms"));
   if (!last_error_code().empty()) line["error"] = last_error_code();
   last_error_code().clear();
+  std::lock_guard lock(log_mutex);  // and the line in one write, as log_message
+  *service_->options.log << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n" << std::flush;
+}
+
+void HttpServer::log_message(const std::string& text) {
+  if (!service_->options.log) return;
   std::lock_guard lock(log_mutex);
-  *service_->options.log << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
+  *service_->options.log << text + "\n" << std::flush;
 }
 
 int HttpServer::bind() {

@@ -32,6 +32,11 @@ class HttpServer {
   /// context. Idempotent; safe from any thread but a request handler.
   void stop();
 
+  /// Writes `text` and a newline to the request log's stream (options.log; nothing without
+  /// one) as one piece, under the lock the request lines take: a message of the process
+  /// (ready, stopping) never lands inside a request's JSON line, which log readers parse.
+  void log_message(const std::string& text);
+
   int port() const { return port_; }
   Service& service() { return *service_; }
   /// The connection layer (the HTTP fuzz target and raw-protocol tests feed it bytes).
