@@ -15,27 +15,11 @@ seconds=${2:-30}
 report=${3:-$here/results/http-load.md}
 levels=(1 4 16)
 command -v wrk > /dev/null || { echo "bench/load.sh: wrk not found (scripts/install-deps.sh installs it)" >&2; exit 1; }
-command -v curl > /dev/null || { echo "bench/load.sh: curl not found" >&2; exit 1; }
-export no_proxy='*' NO_PROXY='*'  # loopback only, never through a proxy
-
+# shellcheck source=serve_lib.sh
+source "$here/serve_lib.sh"
 work=$(mktemp -d)
-serve_pid=""
-cleanup() {
-  [ -n "$serve_pid" ] && kill -TERM "$serve_pid" 2> /dev/null && wait "$serve_pid" 2> /dev/null || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
 # The queue holds every connection of the highest level: the bench measures queueing, not 503s.
-"$tpps" serve --host 127.0.0.1 --port 0 --queue 64 --deadline-ms 120000 --max-deadline-ms 120000 \
-  > "$work/serve.out" 2> "$work/serve.log" &
-serve_pid=$!
-for _ in $(seq 1 300); do
-  port=$(sed -n 's|.*http://127\.0\.0\.1:\([0-9]*\)/.*|\1|p' "$work/serve.out")
-  [ -n "$port" ] && curl -sf "http://127.0.0.1:$port/healthz" > "$work/health.json" 2> /dev/null && break
-  sleep 0.1
-done
-[ -s "$work/health.json" ] || { echo "bench/load.sh: tpps serve did not come up" >&2; cat "$work/serve.log" >&2; exit 1; }
+start_serve "$tpps" "$work" --queue 64 --deadline-ms 120000 --max-deadline-ms 120000
 base="http://127.0.0.1:$port"
 
 cat > "$work/scene.json" << 'JSON'

@@ -2,13 +2,14 @@
 // only crossings of the kind the pass skips, checked on a dense sample of each marked cell in
 // double; and the check itself catches masks proved for another eye.
 #include <cstdint>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "tests/unit/example_scene.h"
 
 #include "renderer/expr/expr.h"
 #include "renderer/plan/raster_cull.h"
@@ -19,8 +20,7 @@ namespace tpps {
 namespace {
 
 nlohmann::json example(const std::string& name) {
-  std::ifstream in(std::string(TPPS_SOURCE_DIR) + "/examples/" + name + ".json");
-  nlohmann::json j = nlohmann::json::parse(in);
+  nlohmann::json j = testing::example_scene(name);
   j["method"] = "raster-newton";
   return j;
 }
